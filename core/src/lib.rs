@@ -1,0 +1,3 @@
+//! spacearm-core: the onboard planner.
+#![no_std]
+#![forbid(unsafe_code)]

@@ -1,0 +1,1 @@
+//! Firmware example (filled by the firmware issue).

@@ -1,0 +1,1 @@
+//! Independent checkers shared by the cross-crate tests.
