@@ -1,0 +1,370 @@
+//! Colony layer: the improved ant colony (SPEC §3) and the classic Ant System (SPEC §4).
+//!
+//! A [`Colony`] owns its pheromone array and ant paths (capacity in the type, `const fn
+//! new()` so it can be a `static`) and borrows the [`Grid`] on each call, smoltcp-style:
+//! [`Colony::start`] validates once, [`Colony::step`] runs exactly one iteration (all ants,
+//! then the pheromone update: bounded work per call), and the best path so far is always
+//! readable. [`Colony::run`] steps to the end.
+//!
+//! Capacities: `P` grid points (as the grid), `N` moves per path (planes − 1), `A` ants,
+//! `I` iterations of history. The arithmetic is the [`Kernel`] parameter: [`Fixed`] for
+//! flight, [`Float`] as the reference.
+
+mod config;
+mod kernel;
+mod walk;
+
+pub use config::{Algorithm, ColonyConfig, ConfigError, Preset};
+pub use kernel::{Fixed, Float, Kernel, Prepared};
+
+use crate::grid::{Grid, Heuristic};
+use crate::path::{GridPath, exact_length};
+use core::fmt;
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro128PlusPlus;
+
+/// Why a colony cannot start or continue.
+#[non_exhaustive]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColonyError {
+    /// The grid has not been built.
+    GridNotBuilt,
+    /// No valid path from start to goal exists on this grid.
+    Unreachable,
+    /// The grid was rebuilt since [`Colony::start`].
+    GridChanged,
+    /// [`Colony::step`] before [`Colony::start`].
+    NotStarted,
+    /// A parameter is out of range.
+    Config(ConfigError),
+    /// More ants than the capacity `A`.
+    TooManyAnts,
+    /// More iterations than the capacity `I`.
+    TooManyIterations,
+    /// More moves per path than the capacity `N`, or more points than `P`.
+    GridTooLarge,
+    /// An internal invariant failed (a live point without a feasible move). Never expected;
+    /// reported rather than panicking.
+    Stuck,
+}
+
+impl fmt::Display for ColonyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ColonyError::GridNotBuilt => write!(f, "the grid has not been built"),
+            ColonyError::Unreachable => write!(f, "the goal is unreachable from the start"),
+            ColonyError::GridChanged => write!(f, "the grid was rebuilt during the run"),
+            ColonyError::NotStarted => write!(f, "the colony has not been started"),
+            ColonyError::Config(e) => write!(f, "bad colony parameter: {e}"),
+            ColonyError::TooManyAnts => write!(f, "more ants than the colony capacity"),
+            ColonyError::TooManyIterations => write!(f, "more iterations than the capacity"),
+            ColonyError::GridTooLarge => write!(f, "the grid exceeds the colony capacity"),
+            ColonyError::Stuck => write!(f, "internal error: an ant found no feasible move"),
+        }
+    }
+}
+
+impl core::error::Error for ColonyError {}
+
+/// What one [`Colony::step`] did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// Iterations completed so far.
+    pub iteration: u32,
+    /// True when the configured number of iterations is done.
+    pub done: bool,
+    /// Exact length of the best path so far.
+    pub best_length: f64,
+}
+
+/// The best path found so far.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Best<'a> {
+    /// Offset index of every move, start to goal.
+    pub moves: &'a [u8],
+    /// Exact length.
+    pub length: f64,
+    /// Iteration (0-based) in which it was found.
+    pub iteration: u32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum State {
+    Idle,
+    Running,
+    Done,
+}
+
+/// An ant colony over a grid of `P` points, with paths of up to `N` moves, `A` ants and `I`
+/// iterations, in the arithmetic of `K`.
+#[derive(Clone, Debug)]
+pub struct Colony<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize> {
+    tau: [K::Tau; P],
+    paths: [[u8; N]; A],
+    lens: [K::Length; A],
+    best_moves: [u8; N],
+    best_len: K::Length,
+    best_exact: f64,
+    best_iter: u32,
+    has_best: bool,
+    history: [f64; I],
+    iter: u32,
+    moves: usize,
+    points: u32,
+    config: ColonyConfig,
+    consts: K::Consts,
+    literal: bool,
+    consts_beta_one: bool,
+    q0_threshold: u64,
+    rng: Option<Xoshiro128PlusPlus>,
+    generation: u32,
+    state: State,
+}
+
+impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
+    Colony<K, P, N, A, I>
+{
+    /// An idle colony; `const` so it can be a `static`.
+    pub const fn new() -> Self {
+        Colony {
+            tau: [K::TAU_ZERO; P],
+            paths: [[0; N]; A],
+            lens: [K::LEN_ZERO; A],
+            best_moves: [0; N],
+            best_len: K::LEN_ZERO,
+            best_exact: 0.0,
+            best_iter: 0,
+            has_best: false,
+            history: [0.0; I],
+            iter: 0,
+            moves: 0,
+            points: 0,
+            config: ColonyConfig::classic(),
+            consts: K::CONSTS_ZERO,
+            literal: false,
+            consts_beta_one: true,
+            q0_threshold: 0,
+            rng: None,
+            generation: 0,
+            state: State::Idle,
+        }
+    }
+
+    /// Bytes of RAM this colony type occupies.
+    pub const fn memory_bytes() -> usize {
+        core::mem::size_of::<Self>()
+    }
+
+    /// Validates the configuration against the grid and the capacities, seeds the random
+    /// source (`Xoshiro128PlusPlus::seed_from_u64(seed)`) and resets the pheromone.
+    pub fn start<const L: usize, const W: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+        config: &ColonyConfig,
+        seed: u64,
+    ) -> Result<(), ColonyError> {
+        self.state = State::Idle;
+        config.validate().map_err(ColonyError::Config)?;
+        let frame = grid.frame().ok_or(ColonyError::GridNotBuilt)?;
+        if !grid.is_reachable() {
+            return Err(ColonyError::Unreachable);
+        }
+        if usize::from(config.ants) > A {
+            return Err(ColonyError::TooManyAnts);
+        }
+        if usize::from(config.iterations) > I {
+            return Err(ColonyError::TooManyIterations);
+        }
+        let moves = frame.dims()[0] as usize - 1;
+        if moves > N || frame.len() as usize > P {
+            return Err(ColonyError::GridTooLarge);
+        }
+        let straight = (grid.world(grid.goal()) - grid.world(grid.start())).norm();
+        self.consts = K::prepare(config, straight, grid.offsets());
+        let tau0 = K::tau0(&self.consts);
+        self.tau.iter_mut().for_each(|t| *t = tau0);
+        self.config = *config;
+        self.moves = moves;
+        self.points = frame.len();
+        self.literal = grid.heuristic() == Heuristic::Product;
+        self.consts_beta_one = config.beta == 1;
+        self.q0_threshold = libm::round(config.q0 * 4_294_967_296.0) as u64;
+        self.rng = Some(Xoshiro128PlusPlus::seed_from_u64(seed));
+        self.generation = grid.generation();
+        self.has_best = false;
+        self.best_iter = 0;
+        self.best_exact = 0.0;
+        self.iter = 0;
+        self.state = State::Running;
+        Ok(())
+    }
+
+    /// Runs one iteration: every ant walks start to goal, then the pheromone update.
+    pub fn step<const L: usize, const W: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+    ) -> Result<Progress, ColonyError> {
+        match self.state {
+            State::Idle => return Err(ColonyError::NotStarted),
+            State::Done => return Ok(self.progress()),
+            State::Running => {}
+        }
+        if grid.generation() != self.generation || grid.frame().is_none() {
+            self.state = State::Idle;
+            return Err(ColonyError::GridChanged);
+        }
+        let Some(mut rng) = self.rng.take() else {
+            return Err(ColonyError::NotStarted);
+        };
+        let walked = self.walk_all(grid, &mut rng);
+        self.rng = Some(rng);
+        walked?;
+        match self.config.algorithm {
+            Algorithm::Improved => self.reinforce_best(grid),
+            Algorithm::Classic => self.evaporate_and_deposit(grid),
+        }
+        if let Some(h) = self.history.get_mut(self.iter as usize) {
+            *h = self.best_exact;
+        }
+        self.iter += 1;
+        if self.iter >= u32::from(self.config.iterations) {
+            self.state = State::Done;
+        }
+        Ok(self.progress())
+    }
+
+    /// Steps until the configured number of iterations is done.
+    pub fn run<const L: usize, const W: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+    ) -> Result<Progress, ColonyError> {
+        let mut last = self.step(grid)?;
+        for _ in 1..self.config.iterations {
+            if last.done {
+                break;
+            }
+            last = self.step(grid)?;
+        }
+        Ok(last)
+    }
+
+    /// The best path so far (none before the first iteration).
+    pub fn best(&self) -> Option<Best<'_>> {
+        self.has_best.then(|| Best {
+            moves: self.best_moves.get(..self.moves).unwrap_or(&[]),
+            length: self.best_exact,
+            iteration: self.best_iter,
+        })
+    }
+
+    /// The best path so far as grid points; `M` must hold planes points.
+    pub fn best_path<const M: usize, const L: usize, const W: usize>(
+        &self,
+        grid: &Grid<P, L, W>,
+    ) -> Option<GridPath<M>> {
+        GridPath::from_moves(grid, self.best()?.moves)
+    }
+
+    /// Best exact length after each completed iteration.
+    pub fn history(&self) -> &[f64] {
+        self.history.get(..self.iter as usize).unwrap_or(&[])
+    }
+
+    /// The configuration of the current run.
+    pub fn config(&self) -> &ColonyConfig {
+        &self.config
+    }
+
+    /// Whether the run is finished.
+    pub fn is_done(&self) -> bool {
+        self.state == State::Done
+    }
+
+    fn progress(&self) -> Progress {
+        Progress {
+            iteration: self.iter,
+            done: self.state == State::Done,
+            best_length: self.best_exact,
+        }
+    }
+
+    /// Records ant `a`'s path when it beats the best so far (strictly shorter).
+    fn offer_best<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>, a: usize) {
+        let Some(&len) = self.lens.get(a) else { return };
+        if self.has_best && !(len < self.best_len) {
+            return;
+        }
+        let (Some(src), Some(dst)) = (self.paths.get(a), self.best_moves.get_mut(..self.moves))
+        else {
+            return;
+        };
+        if let Some(src) = src.get(..self.moves) {
+            dst.copy_from_slice(src);
+        }
+        self.best_len = len;
+        self.best_exact = exact_length(grid, dst);
+        self.best_iter = self.iter;
+        self.has_best = true;
+    }
+
+    /// Improved colony, eqs. (12)–(13): every point of the best path so far moves toward
+    /// K / L_best.
+    fn reinforce_best<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>) {
+        if !self.has_best {
+            return;
+        }
+        let delta = K::deposit_for(&self.consts, self.best_len);
+        let mut at = grid.start();
+        self.global_at(at, delta);
+        for m in 0..self.moves {
+            let o = self.best_moves.get(m).copied().unwrap_or(0);
+            at = grid.target(at, usize::from(o));
+            self.global_at(at, delta);
+        }
+    }
+
+    fn global_at(&mut self, g: u32, delta: K::Tau) {
+        if let Some(t) = self.tau.get_mut(g as usize) {
+            *t = K::global_update(&self.consts, *t, delta);
+        }
+    }
+
+    /// Classic Ant System: evaporation on every point, then each ant deposits Q / L_k on
+    /// the points of its own path.
+    fn evaporate_and_deposit<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>) {
+        let points = (self.points as usize).min(P);
+        for t in self.tau.iter_mut().take(points) {
+            *t = K::evaporate(&self.consts, *t);
+        }
+        for a in 0..usize::from(self.config.ants).min(A) {
+            let len = self.lens.get(a).copied().unwrap_or(K::LEN_ZERO);
+            let delta = K::deposit_for(&self.consts, len);
+            let mut at = grid.start();
+            self.deposit_at(at, delta);
+            for m in 0..self.moves {
+                let o = self
+                    .paths
+                    .get(a)
+                    .and_then(|p| p.get(m))
+                    .copied()
+                    .unwrap_or(0);
+                at = grid.target(at, usize::from(o));
+                self.deposit_at(at, delta);
+            }
+        }
+    }
+
+    fn deposit_at(&mut self, g: u32, delta: K::Tau) {
+        if let Some(t) = self.tau.get_mut(g as usize) {
+            *t = K::add_deposit(&self.consts, *t, delta);
+        }
+    }
+}
+
+impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize> Default
+    for Colony<K, P, N, A, I>
+{
+    fn default() -> Self {
+        Self::new()
+    }
+}

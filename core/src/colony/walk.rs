@@ -1,0 +1,197 @@
+//! The hot loop: one ant's walk from start to goal, and the transition rules.
+//!
+//! Per move: read the current point's feasible-move mask, weigh each candidate from
+//! integer tables (τ of the target, η of the target, the offset's distance factor),
+//! pick one (greedy argmax with probability q0, else roulette wheel), add the offset's
+//! length, apply the local update. No floating point in the [`super::Fixed`] kernel, no
+//! square roots in either. Every loop is bounded: moves by the plane count, candidates by
+//! the mask's popcount (at most [`MAX_OFFSETS`]).
+
+use super::{Algorithm, Colony, ColonyError, Kernel};
+use crate::grid::{Grid, MAX_OFFSETS};
+use rand_core::Rng;
+
+impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
+    Colony<K, P, N, A, I>
+{
+    /// All ants of one iteration, each offered as the new best when it is shorter.
+    pub(super) fn walk_all<R: Rng, const L: usize, const W: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+        rng: &mut R,
+    ) -> Result<(), ColonyError> {
+        for a in 0..usize::from(self.config.ants).min(A) {
+            self.walk(grid, rng, a)?;
+            self.offer_best(grid, a);
+        }
+        Ok(())
+    }
+
+    fn walk<R: Rng, const L: usize, const W: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+        rng: &mut R,
+        a: usize,
+    ) -> Result<(), ColonyError> {
+        let improved = self.config.algorithm == Algorithm::Improved;
+        let mut at = grid.start();
+        let mut len = K::LEN_ZERO;
+        for m in 0..self.moves {
+            let mask = grid.mask(at);
+            if mask == 0 {
+                return Err(ColonyError::Stuck);
+            }
+            let o = if improved {
+                self.choose_improved(grid, rng, at, mask)
+            } else {
+                self.choose_classic(grid, rng, at, mask)
+            };
+            if let Some(slot) = self.paths.get_mut(a).and_then(|p| p.get_mut(m)) {
+                *slot = o as u8;
+            }
+            at = grid.target(at, o);
+            len = K::len_add(len, K::move_len(grid.offsets(), o));
+            if improved {
+                if let Some(t) = self.tau.get_mut(at as usize) {
+                    *t = K::local_update(&self.consts, *t);
+                }
+            }
+        }
+        if let Some(l) = self.lens.get_mut(a) {
+            *l = len;
+        }
+        Ok(())
+    }
+
+    #[inline]
+    fn tau_at(&self, g: u32) -> K::Tau {
+        self.tau.get(g as usize).copied().unwrap_or(K::TAU_ZERO)
+    }
+
+    #[inline]
+    fn factor<const L: usize, const W: usize>(&self, grid: &Grid<P, L, W>, o: usize) -> u16 {
+        if self.literal {
+            grid.offsets().len_ratio(o)
+        } else {
+            grid.offsets().inv_len(o)
+        }
+    }
+
+    /// Eq. (10): with probability q0 the largest τ·η (ties to the lowest offset), else the
+    /// roulette wheel of eq. (9).
+    fn choose_improved<R: Rng, const L: usize, const W: usize>(
+        &self,
+        grid: &Grid<P, L, W>,
+        rng: &mut R,
+        at: u32,
+        mask: u64,
+    ) -> usize {
+        let weigh = |o: usize| {
+            let t = grid.target(at, o);
+            if self.consts_beta_one {
+                K::weight(self.tau_at(t), grid.eta(t), self.factor(grid, o))
+            } else {
+                K::classic_weight(
+                    &self.consts,
+                    self.tau_at(t),
+                    grid.eta(t),
+                    self.factor(grid, o),
+                )
+            }
+        };
+        if u64::from(rng.next_u32()) < self.q0_threshold {
+            argmax::<K>(mask, weigh)
+        } else {
+            roulette::<K, R>(mask, rng, weigh)
+        }
+    }
+
+    /// Ant System: roulette wheel over τ^α·η^β (α = 1).
+    fn choose_classic<R: Rng, const L: usize, const W: usize>(
+        &self,
+        grid: &Grid<P, L, W>,
+        rng: &mut R,
+        at: u32,
+        mask: u64,
+    ) -> usize {
+        roulette::<K, R>(mask, rng, |o| {
+            let t = grid.target(at, o);
+            K::classic_weight(
+                &self.consts,
+                self.tau_at(t),
+                grid.eta(t),
+                self.factor(grid, o),
+            )
+        })
+    }
+}
+
+/// The set offset with the largest weight; ties go to the lowest offset.
+#[inline]
+fn argmax<K: Kernel>(mask: u64, weigh: impl Fn(usize) -> K::Weight) -> usize {
+    let mut best_o = mask.trailing_zeros() as usize;
+    let mut best_w = K::WEIGHT_ZERO;
+    let mut m = mask;
+    while m != 0 {
+        let o = m.trailing_zeros() as usize;
+        m &= m - 1;
+        let w = weigh(o);
+        if w > best_w {
+            best_w = w;
+            best_o = o;
+        }
+    }
+    best_o
+}
+
+/// Roulette wheel: candidate `c` is drawn with probability weight(c) / Σ weights. A
+/// zero-weight candidate is never drawn; if every weight is zero, the lowest offset.
+#[inline]
+fn roulette<K: Kernel, R: Rng>(
+    mask: u64,
+    rng: &mut R,
+    weigh: impl Fn(usize) -> K::Weight,
+) -> usize {
+    let mut offs = [0u8; MAX_OFFSETS];
+    let mut cum = [K::WEIGHT_ZERO; MAX_OFFSETS];
+    let mut n = 0usize;
+    let mut sum = K::WEIGHT_ZERO;
+    let mut m = mask;
+    while m != 0 && n < MAX_OFFSETS {
+        let o = m.trailing_zeros() as usize;
+        m &= m - 1;
+        sum = K::add(sum, weigh(o));
+        if let (Some(slot), Some(c)) = (offs.get_mut(n), cum.get_mut(n)) {
+            *slot = o as u8;
+            *c = sum;
+        }
+        n += 1;
+    }
+    let first = mask.trailing_zeros() as usize;
+    if !(sum > K::WEIGHT_ZERO) {
+        return first;
+    }
+    let r = K::draw(sum, rng);
+    let pick = cum.iter().take(n).position(|c| *c > r);
+    match pick {
+        Some(i) => offs.get(i).map_or(first, |o| usize::from(*o)),
+        // Only reachable through f32 rounding (r == sum): take the last positive weight.
+        None => last_positive::<K>(&offs, &cum, n).unwrap_or(first),
+    }
+}
+
+fn last_positive<K: Kernel>(
+    offs: &[u8; MAX_OFFSETS],
+    cum: &[K::Weight; MAX_OFFSETS],
+    n: usize,
+) -> Option<usize> {
+    let mut prev = K::WEIGHT_ZERO;
+    let mut found = None;
+    for (o, c) in offs.iter().zip(cum.iter()).take(n) {
+        if *c > prev {
+            found = Some(usize::from(*o));
+        }
+        prev = *c;
+    }
+    found
+}

@@ -1,0 +1,219 @@
+//! Grid frame: where grid point (i, j, k) is in the world, for both main-axis choices.
+//!
+//! `i` counts planes along the main axis (0 = the start's plane), `j` and `k` count rows and
+//! columns of the cross-section. For `"x"` the frame is the world frame with origin at
+//! `bounds.min`. For `"start-goal"` (the paper's eq. 2) the main axis is the unit vector S→G;
+//! the second axis is the world axis least aligned with S→G (ties to x, then y), made
+//! orthogonal to S→G by one Gram–Schmidt step and normalised; the third is their cross
+//! product, so the frame is right-handed. The cross-section is centred on the S→G line.
+
+use crate::geometry::{Vec3, vec3};
+use crate::scene::{MainAxis, Scene, SceneError};
+
+/// Grid coordinates of one point: plane, row, column.
+pub type GridCoord = [u32; 3];
+
+/// The map between grid coordinates and world points, plus the grid's extent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    origin: Vec3,
+    axes: [Vec3; 3],
+    step: [f64; 3],
+    centre: [f64; 2],
+    dims: [u32; 3],
+    start: GridCoord,
+    goal: GridCoord,
+}
+
+impl Frame {
+    /// The frame of a scene; fails when start or goal are not grid points of frame `"x"`.
+    pub fn new<const O: usize>(scene: &Scene<O>) -> Result<Frame, SceneError> {
+        match scene.params().main_axis {
+            MainAxis::X => x_frame(scene),
+            MainAxis::StartGoal => start_goal_frame(scene),
+        }
+    }
+
+    /// Number of planes, rows and columns.
+    pub fn dims(&self) -> [u32; 3] {
+        self.dims
+    }
+
+    /// Total number of grid points (fits `u32` by construction).
+    pub fn len(&self) -> u32 {
+        self.dims[0] * self.dims[1] * self.dims[2]
+    }
+
+    /// Never true: a frame has at least two planes.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Spacing along the main axis, then the two cross-section spacings (world units).
+    pub fn step(&self) -> [f64; 3] {
+        self.step
+    }
+
+    /// Grid coordinates of the start point.
+    pub fn start(&self) -> GridCoord {
+        self.start
+    }
+
+    /// Grid coordinates of the goal point.
+    pub fn goal(&self) -> GridCoord {
+        self.goal
+    }
+
+    /// The three unit axes of the frame in world coordinates.
+    pub fn axes(&self) -> [Vec3; 3] {
+        self.axes
+    }
+
+    /// World point of grid coordinates `c` (which need not be inside the grid).
+    pub fn world(&self, c: GridCoord) -> Vec3 {
+        let u = f64::from(c[0]) * self.step[0];
+        let v = (f64::from(c[1]) - self.centre[0]) * self.step[1];
+        let w = (f64::from(c[2]) - self.centre[1]) * self.step[2];
+        self.origin + self.axes[0] * u + self.axes[1] * v + self.axes[2] * w
+    }
+
+    /// Dense index `(i·rows + j)·cols + k` of in-range coordinates.
+    pub fn index(&self, c: GridCoord) -> Option<u32> {
+        let [p, r, q] = self.dims;
+        (c[0] < p && c[1] < r && c[2] < q).then(|| (c[0] * r + c[1]) * q + c[2])
+    }
+
+    /// Dense indices of plane `i`: planes are contiguous in the dense order.
+    pub fn plane_range(&self, i: u32) -> core::ops::Range<u32> {
+        let [_, r, c] = self.dims;
+        i * r * c..(i + 1) * r * c
+    }
+
+    /// Grid coordinates of a dense index.
+    pub fn coord(&self, index: u32) -> GridCoord {
+        let [_, r, q] = self.dims;
+        [index / (r * q), (index / q) % r, index % q]
+    }
+}
+
+fn x_frame<const O: usize>(scene: &Scene<O>) -> Result<Frame, SceneError> {
+    let p = scene.params();
+    let tol = scene.tolerance();
+    let min = p.bounds_min;
+    let count = |a: usize| -> Result<u32, SceneError> {
+        let (lo, hi, h) = (min[a], p.bounds_max[a], p.spacing[a]);
+        let steps = libm::floor((hi - lo) / h + 1e-9);
+        if steps >= f64::from(u32::MAX / 4) {
+            return Err(SceneError::GridTooLarge);
+        }
+        Ok(steps as u32 + 1)
+    };
+    let dims = [count(0)?, count(1)?, count(2)?];
+    check_total(dims)?;
+    let on_grid = |q: [f64; 3], plane: u32| -> Option<GridCoord> {
+        let mut c = [plane, 0, 0];
+        for a in 0..3 {
+            let idx = if a == 0 {
+                f64::from(plane)
+            } else {
+                libm::round((q[a] - min[a]) / p.spacing[a])
+            };
+            let dim = dims.get(a).copied().unwrap_or(0);
+            if !(idx >= 0.0 && idx < f64::from(dim)) {
+                return None;
+            }
+            if libm::fabs(min[a] + idx * p.spacing[a] - q[a]) > tol {
+                return None;
+            }
+            if let Some(slot) = c.get_mut(a) {
+                *slot = idx as u32;
+            }
+        }
+        Some(c)
+    };
+    let start = on_grid(p.start, 0).ok_or(SceneError::StartOffGrid)?;
+    let goal = on_grid(p.goal, dims[0] - 1).ok_or(SceneError::GoalOffGrid)?;
+    Ok(Frame {
+        origin: vec3(min),
+        axes: [Vec3::x(), Vec3::y(), Vec3::z()],
+        step: p.spacing,
+        centre: [0.0, 0.0],
+        dims,
+        start,
+        goal,
+    })
+}
+
+fn start_goal_frame<const O: usize>(scene: &Scene<O>) -> Result<Frame, SceneError> {
+    let p = scene.params();
+    let s = vec3(p.start);
+    let sg = vec3(p.goal) - s;
+    let dist = sg.norm();
+    let e0 = sg / dist;
+    let e1 = cross_axis(&e0);
+    let e2 = e0.cross(&e1);
+    let ratio = dist / p.spacing[0];
+    let near = libm::round(ratio);
+    let n = if libm::fabs(ratio - near) <= 1e-9 * ratio.max(1.0) {
+        near
+    } else {
+        libm::ceil(ratio)
+    }
+    .max(1.0);
+    if n >= f64::from(u32::MAX / 4) {
+        return Err(SceneError::GridTooLarge);
+    }
+    let b = scene.bounds();
+    let mut half = [0.0_f64; 2];
+    for corner in 0..8u8 {
+        let c = Vec3::new(
+            if corner & 1 == 0 { b.min.x } else { b.max.x },
+            if corner & 2 == 0 { b.min.y } else { b.max.y },
+            if corner & 4 == 0 { b.min.z } else { b.max.z },
+        ) - s;
+        half[0] = half[0].max(libm::fabs(c.dot(&e1)) / p.spacing[1]);
+        half[1] = half[1].max(libm::fabs(c.dot(&e2)) / p.spacing[2]);
+    }
+    let half = [libm::ceil(half[0] - 1e-9), libm::ceil(half[1] - 1e-9)];
+    if half.iter().any(|h| *h >= f64::from(u32::MAX / 8)) {
+        return Err(SceneError::GridTooLarge);
+    }
+    let (hj, hk) = (half[0] as u32, half[1] as u32);
+    let dims = [n as u32 + 1, 2 * hj + 1, 2 * hk + 1];
+    check_total(dims)?;
+    Ok(Frame {
+        origin: s,
+        axes: [e0, e1, e2],
+        step: [dist / n, p.spacing[1], p.spacing[2]],
+        centre: [f64::from(hj), f64::from(hk)],
+        dims,
+        start: [0, hj, hk],
+        goal: [n as u32, hj, hk],
+    })
+}
+
+/// The world axis least aligned with `e0` (ties to the lower axis), orthogonalised.
+fn cross_axis(e0: &Vec3) -> Vec3 {
+    let comps = [libm::fabs(e0.x), libm::fabs(e0.y), libm::fabs(e0.z)];
+    let mut best = 0;
+    for (i, c) in comps.iter().enumerate() {
+        if *c < comps[best] {
+            best = i;
+        }
+    }
+    let a = match best {
+        0 => Vec3::x(),
+        1 => Vec3::y(),
+        _ => Vec3::z(),
+    };
+    let v = a - e0 * a.dot(e0);
+    v / v.norm()
+}
+
+fn check_total(dims: [u32; 3]) -> Result<(), SceneError> {
+    let total = u64::from(dims[0]) * u64::from(dims[1]) * u64::from(dims[2]);
+    if total > u64::from(u32::MAX) {
+        return Err(SceneError::GridTooLarge);
+    }
+    Ok(())
+}

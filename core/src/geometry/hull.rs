@@ -1,0 +1,171 @@
+//! Face planes of the convex hull of a small vertex set.
+//!
+//! With at most [`MAX_VERTICES`] vertices a brute-force hull is the simplest thing that is
+//! obviously right and obviously bounded: every vertex triple spans a candidate plane, and the
+//! plane is a face when every vertex lies on one side of it. That is O(V⁴) = 65 536 dot
+//! products at most, once per obstacle.
+
+use super::{Plane, Vec3, vec3};
+use core::fmt;
+use heapless::Vec;
+
+/// Most vertices an obstacle may have.
+pub const MAX_VERTICES: usize = 16;
+/// Most faces a hull of [`MAX_VERTICES`] vertices can have (Euler: 2V − 4).
+pub const MAX_FACES: usize = 2 * MAX_VERTICES - 4;
+
+/// Why a vertex list is not a usable convex obstacle.
+#[non_exhaustive]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HullError {
+    /// Fewer than 4 vertices cannot enclose a volume.
+    TooFewVertices,
+    /// More than [`MAX_VERTICES`] vertices.
+    TooManyVertices,
+    /// A coordinate is NaN or infinite.
+    NonFinite,
+    /// Two vertices coincide (within the tolerance); the index is the later one.
+    DuplicateVertex(u8),
+    /// All vertices lie in one plane (or on one line): the hull has no volume.
+    Coplanar,
+    /// Rounding produced more candidate faces than a convex hull can have.
+    TooManyFaces,
+}
+
+impl fmt::Display for HullError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            HullError::TooFewVertices => write!(f, "fewer than 4 vertices"),
+            HullError::TooManyVertices => write!(f, "more than {MAX_VERTICES} vertices"),
+            HullError::NonFinite => write!(f, "a vertex coordinate is NaN or infinite"),
+            HullError::DuplicateVertex(i) => write!(f, "vertex {i} duplicates an earlier vertex"),
+            HullError::Coplanar => write!(f, "all vertices are coplanar: no volume"),
+            HullError::TooManyFaces => write!(f, "more faces than a convex hull can have"),
+        }
+    }
+}
+
+impl core::error::Error for HullError {}
+
+/// Validated vertices, their tolerance and the hull's face planes.
+pub(super) struct Hull {
+    pub vertices: Vec<Vec3, MAX_VERTICES>,
+    pub faces: Vec<Plane, MAX_FACES>,
+}
+
+/// Builds the hull of `input`: validates, then collects the distinct supporting planes.
+pub(super) fn hull(input: &[[f64; 3]]) -> Result<Hull, HullError> {
+    let vertices = checked_vertices(input)?;
+    let tol = tolerance(&vertices);
+    let mut faces: Vec<Plane, MAX_FACES> = Vec::new();
+    let mut spans_volume = false;
+    let n = vertices.len();
+    for i in 0..n {
+        for j in (i + 1)..n {
+            for k in (j + 1)..n {
+                let Some(plane) = triple_plane(&vertices, [i, j, k]) else {
+                    continue;
+                };
+                match side_of_all(&plane, &vertices, tol) {
+                    Side::Mixed => spans_volume = true,
+                    Side::Inside => {
+                        spans_volume |= !plane_is_flat(&plane, &vertices, tol);
+                        push_unique(&mut faces, plane, tol)?;
+                    }
+                    Side::Outside => {
+                        spans_volume |= !plane_is_flat(&plane, &vertices, tol);
+                        push_unique(&mut faces, plane.flipped(), tol)?;
+                    }
+                }
+            }
+        }
+    }
+    if !spans_volume || faces.len() < 4 {
+        return Err(HullError::Coplanar);
+    }
+    Ok(Hull { vertices, faces })
+}
+
+fn checked_vertices(input: &[[f64; 3]]) -> Result<Vec<Vec3, MAX_VERTICES>, HullError> {
+    if input.len() < 4 {
+        return Err(HullError::TooFewVertices);
+    }
+    if input.len() > MAX_VERTICES {
+        return Err(HullError::TooManyVertices);
+    }
+    if !input.iter().all(super::is_finite3) {
+        return Err(HullError::NonFinite);
+    }
+    let mut out: Vec<Vec3, MAX_VERTICES> = Vec::new();
+    for p in input {
+        // Cannot fail: input.len() <= MAX_VERTICES was checked above.
+        out.push(vec3(*p)).map_err(|_| HullError::TooManyVertices)?;
+    }
+    let tol = tolerance(&out);
+    for (i, a) in out.iter().enumerate() {
+        if out.iter().take(i).any(|b| (a - b).norm() <= tol) {
+            return Err(HullError::DuplicateVertex(i as u8));
+        }
+    }
+    Ok(out)
+}
+
+/// Absolute tolerance: 1e-9 of the vertex set's extent (at least 1e-12).
+fn tolerance(vertices: &[Vec3]) -> f64 {
+    let mut b = super::Aabb::empty();
+    vertices.iter().for_each(|v| b.grow(v));
+    (b.extent() * 1e-9).max(1e-12)
+}
+
+fn triple_plane(v: &[Vec3], idx: [usize; 3]) -> Option<Plane> {
+    let a = v.get(idx[0])?;
+    let b = v.get(idx[1])?;
+    let c = v.get(idx[2])?;
+    let n = (b - a).cross(&(c - a));
+    let len = n.norm();
+    let scale = (b - a).norm() * (c - a).norm();
+    if !(len > 1e-12 * scale) {
+        return None; // collinear triple
+    }
+    let normal = n / len;
+    Some(Plane {
+        normal,
+        offset: normal.dot(a),
+    })
+}
+
+enum Side {
+    Inside,
+    Outside,
+    Mixed,
+}
+
+fn side_of_all(plane: &Plane, v: &[Vec3], tol: f64) -> Side {
+    let mut above = false;
+    let mut below = false;
+    for p in v {
+        let s = plane.signed_distance(p);
+        above |= s > tol;
+        below |= s < -tol;
+    }
+    match (above, below) {
+        (false, _) => Side::Inside,
+        (true, false) => Side::Outside,
+        (true, true) => Side::Mixed,
+    }
+}
+
+/// True when every vertex lies on the plane: the set is flat.
+fn plane_is_flat(plane: &Plane, v: &[Vec3], tol: f64) -> bool {
+    v.iter().all(|p| plane.signed_distance(p).abs() <= tol)
+}
+
+fn push_unique(faces: &mut Vec<Plane, MAX_FACES>, p: Plane, tol: f64) -> Result<(), HullError> {
+    let dup = faces
+        .iter()
+        .any(|f| f.normal.dot(&p.normal) > 1.0 - 1e-9 && (f.offset - p.offset).abs() <= tol);
+    if dup {
+        return Ok(());
+    }
+    faces.push(p).map_err(|_| HullError::TooManyFaces)
+}

@@ -1,0 +1,246 @@
+//! Grid layer: the static, fixed-capacity layered grid the colonies walk on.
+//!
+//! Built once per scene ([`Grid::build`]) into storage the caller owns (a `static` on the
+//! target). After the build every table the colonies need is ready, so planning does no
+//! geometry, no floating point and no square roots:
+//!
+//! - **live points**: free, reachable from the start by valid moves, and able to reach the
+//!   goal (a backward reachability pass prunes dead ends, so no ant is ever stuck);
+//! - **move masks**: for each live point, one bit per window offset whose move is valid and
+//!   lands on a live point. Only live points get a mask (7 bytes each), addressed by the rank
+//!   of the point in a live-point bitmap; this halves the memory of the paper scene;
+//! - **η** (`u16`, one per grid point, 0 = not live): the point-dependent part of the
+//!   heuristic, S/Q for the default η = S/(D·Q) or S·Q for the paper's literal H = D·S·Q,
+//!   normalised to Q16. The distance part D lives in the per-offset [`Offsets`] tables.
+//!
+//! Capacities are const generics: `P` grid points, `L` live points, `W = ⌈P/32⌉` bitmap
+//! words (checked at compile time). A scene that does not fit is a [`GridError`].
+
+mod build;
+mod offsets;
+
+pub(crate) use offsets::quantize_ratio;
+
+pub use offsets::{LENGTH_FRAC_BITS, MAX_OFFSETS, Offsets};
+
+use crate::frame::{Frame, GridCoord};
+use crate::geometry::Vec3;
+use crate::scene::SceneError;
+use core::fmt;
+
+/// Which heuristic the η table holds (SPEC §3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Heuristic {
+    /// η = S / (D·Q): short moves toward the goal through safe points (project default).
+    #[default]
+    Ratio,
+    /// The paper's literal H = D·S·Q, kept so both can be measured.
+    Product,
+}
+
+/// Why a grid could not be built.
+#[non_exhaustive]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GridError {
+    /// The scene's grid has more points than the capacity `P`.
+    TooManyPoints {
+        /// Points the scene needs.
+        needed: u32,
+        /// Capacity of this grid type.
+        capacity: u32,
+    },
+    /// More live points than the capacity `L`.
+    TooManyLivePoints {
+        /// Live points the scene has.
+        needed: u32,
+        /// Capacity of this grid type.
+        capacity: u32,
+    },
+    /// The scene's frame could not be made.
+    Scene(SceneError),
+}
+
+impl fmt::Display for GridError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GridError::TooManyPoints { needed, capacity } => write!(
+                f,
+                "grid too large: {needed} points, capacity {capacity} (coarser spacing or smaller bounds)"
+            ),
+            GridError::TooManyLivePoints { needed, capacity } => write!(
+                f,
+                "grid too large: {needed} live points, capacity {capacity}"
+            ),
+            GridError::Scene(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl core::error::Error for GridError {}
+
+/// What a build found, for logs and reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GridStats {
+    /// Grid points (planes × rows × columns).
+    pub points: u32,
+    /// Points outside every inflated obstacle and inside the bounds.
+    pub free: u32,
+    /// Live points (see the module docs).
+    pub live: u32,
+    /// Whether the start can reach the goal at all.
+    pub reachable: bool,
+}
+
+/// The layered grid with capacity for `P` points, `L` live points and `W` bitmap words.
+#[derive(Clone, Debug)]
+pub struct Grid<const P: usize, const L: usize, const W: usize> {
+    frame: Option<Frame>,
+    heuristic: Heuristic,
+    offsets: Offsets,
+    live_bits: [u32; W],
+    live_rank: [u32; W],
+    masks: [[u8; 7]; L],
+    eta: [u16; P],
+    stats: GridStats,
+    generation: u32,
+}
+
+impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
+    const CAPACITY_OK: () = assert!(
+        W * 32 >= P && P > 0 && P <= u32::MAX as usize && L <= u32::MAX as usize,
+        "Grid<P, L, W> needs W >= ceil(P / 32)"
+    );
+
+    /// An empty grid; `const` so it can be a `static`.
+    pub const fn new() -> Self {
+        let () = Self::CAPACITY_OK;
+        Grid {
+            frame: None,
+            heuristic: Heuristic::Ratio,
+            offsets: Offsets::new(),
+            live_bits: [0; W],
+            live_rank: [0; W],
+            masks: [[0; 7]; L],
+            eta: [0; P],
+            stats: GridStats {
+                points: 0,
+                free: 0,
+                live: 0,
+                reachable: false,
+            },
+            generation: 0,
+        }
+    }
+
+    /// Bytes of RAM this grid type occupies (its whole capacity).
+    pub const fn memory_bytes() -> usize {
+        core::mem::size_of::<Self>()
+    }
+
+    /// The frame of the last successful build.
+    pub fn frame(&self) -> Option<&Frame> {
+        self.frame.as_ref()
+    }
+
+    /// The heuristic the η table holds.
+    pub fn heuristic(&self) -> Heuristic {
+        self.heuristic
+    }
+
+    /// Counts from the last build.
+    pub fn stats(&self) -> GridStats {
+        self.stats
+    }
+
+    /// Changes on every build; colonies use it to notice a rebuilt grid.
+    pub fn generation(&self) -> u32 {
+        self.generation
+    }
+
+    /// The per-offset tables.
+    #[inline]
+    pub fn offsets(&self) -> &Offsets {
+        &self.offsets
+    }
+
+    /// Number of planes (0 before a build).
+    pub fn planes(&self) -> u32 {
+        self.frame.map_or(0, |f| f.dims()[0])
+    }
+
+    /// Dense index of the start point.
+    pub fn start(&self) -> u32 {
+        self.frame.and_then(|f| f.index(f.start())).unwrap_or(0)
+    }
+
+    /// Dense index of the goal point.
+    pub fn goal(&self) -> u32 {
+        self.frame.and_then(|f| f.index(f.goal())).unwrap_or(0)
+    }
+
+    /// Whether a valid path from start to goal exists (found by the reachability passes).
+    pub fn is_reachable(&self) -> bool {
+        self.frame.is_some() && self.stats.reachable
+    }
+
+    /// Whether dense point `g` is live.
+    #[inline]
+    pub fn is_live(&self, g: u32) -> bool {
+        self.eta(g) != 0
+    }
+
+    /// The η entry of point `g` (Q16; 0 when the point is not live).
+    #[inline]
+    pub fn eta(&self, g: u32) -> u16 {
+        self.eta.get(g as usize).copied().unwrap_or(0)
+    }
+
+    /// Feasible moves from live point `g`: bit `o` set when offset `o` is valid and lands on
+    /// a live point. 0 for points that are not live and for the goal.
+    #[inline]
+    pub fn mask(&self, g: u32) -> u64 {
+        let Some(r) = self.rank(g) else { return 0 };
+        match self.masks.get(r as usize) {
+            Some(b) => u64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], 0]),
+            None => 0,
+        }
+    }
+
+    /// Target of offset `o` from `g` (wrapping; meaningful when the mask bit is set).
+    #[inline]
+    pub fn target(&self, g: u32, o: usize) -> u32 {
+        g.wrapping_add_signed(self.offsets.delta(o))
+    }
+
+    /// Grid coordinates of dense point `g`.
+    pub fn coord(&self, g: u32) -> GridCoord {
+        self.frame.map_or([0; 3], |f| f.coord(g))
+    }
+
+    /// World position of dense point `g`.
+    pub fn world(&self, g: u32) -> Vec3 {
+        self.frame.map_or(Vec3::zeros(), |f| f.world(f.coord(g)))
+    }
+
+    /// Index of `g` among the live points, when it is live: the slot of its per-live-point
+    /// data (masks here, costs in the optimum).
+    #[inline]
+    pub fn rank(&self, g: u32) -> Option<u32> {
+        let w = (g >> 5) as usize;
+        let bits = *self.live_bits.get(w)?;
+        let below = bits & ((1u32 << (g & 31)) - 1);
+        let here = (bits >> (g & 31)) & 1;
+        (here == 1).then(|| self.live_rank.get(w).copied().unwrap_or(0) + below.count_ones())
+    }
+}
+
+impl<const P: usize, const L: usize, const W: usize> Default for Grid<P, L, W> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Bitmap words needed for `points` grid points: the `W` of `Grid<P, L, W>`.
+pub const fn words_for(points: usize) -> usize {
+    points.div_ceil(32)
+}

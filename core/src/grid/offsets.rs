@@ -1,0 +1,177 @@
+//! The window's move offsets and their per-offset tables, computed once per grid.
+//!
+//! A move's length depends only on its offset `(dj, dk)`, never on where it starts, so
+//! lengths (exact `f64`, `f32`, and fixed point) and the distance part of the heuristic are
+//! tables of at most [`MAX_OFFSETS`] entries. This is what keeps square roots out of the
+//! colony's hot loop.
+
+use crate::frame::Frame;
+
+/// Most offsets a window may have: the width of a stored move mask (7 bytes).
+pub const MAX_OFFSETS: usize = 56;
+
+/// Fractional bits of fixed-point lengths: a length `L` is stored as `L / d_max · 2^32`.
+pub const LENGTH_FRAC_BITS: u32 = 32;
+
+/// Per-offset tables of one grid.
+#[derive(Clone, Copy, Debug)]
+pub struct Offsets {
+    count: u8,
+    dj: [i8; MAX_OFFSETS],
+    dk: [i8; MAX_OFFSETS],
+    delta: [i32; MAX_OFFSETS],
+    exact: [f64; MAX_OFFSETS],
+    single: [f32; MAX_OFFSETS],
+    fixed: [u64; MAX_OFFSETS],
+    inv_len: [u16; MAX_OFFSETS],
+    len_ratio: [u16; MAX_OFFSETS],
+    d_max: f64,
+}
+
+impl Offsets {
+    /// All-zero tables (no offsets): the state before a grid is built.
+    pub const fn new() -> Self {
+        Offsets {
+            count: 0,
+            dj: [0; MAX_OFFSETS],
+            dk: [0; MAX_OFFSETS],
+            delta: [0; MAX_OFFSETS],
+            exact: [0.0; MAX_OFFSETS],
+            single: [0.0; MAX_OFFSETS],
+            fixed: [0; MAX_OFFSETS],
+            inv_len: [0; MAX_OFFSETS],
+            len_ratio: [0; MAX_OFFSETS],
+            d_max: 1.0,
+        }
+    }
+
+    /// Tables for `window` on `frame`. The scene guarantees `(2a+1)(2b+1) <= MAX_OFFSETS`.
+    pub(crate) fn build(frame: &Frame, window: [u16; 2]) -> Self {
+        let mut t = Offsets::new();
+        let (wa, wb) = (i32::from(window[0]), i32::from(window[1]));
+        let [_, rows, cols] = frame.dims();
+        let h = frame.step();
+        let plane = (rows * cols) as i32;
+        let mut n = 0usize;
+        let mut d_min = f64::INFINITY;
+        for dj in -wa..=wa {
+            for dk in -wb..=wb {
+                if n >= MAX_OFFSETS {
+                    break;
+                }
+                let (a, b) = (f64::from(dj) * h[1], f64::from(dk) * h[2]);
+                let d = libm::sqrt(h[0] * h[0] + a * a + b * b);
+                set(&mut t.dj, n, dj as i8);
+                set(&mut t.dk, n, dk as i8);
+                set(&mut t.delta, n, plane + dj * cols as i32 + dk);
+                set(&mut t.exact, n, d);
+                set(&mut t.single, n, d as f32);
+                d_min = d_min.min(d);
+                t.d_max = t.d_max.max(d);
+                n += 1;
+            }
+        }
+        t.count = n as u8;
+        if n > 0 {
+            t.d_max = t.exact.iter().take(n).fold(0.0, |m, d| m.max(*d));
+        }
+        let scale = libm::ldexp(1.0, LENGTH_FRAC_BITS as i32) / t.d_max;
+        for o in 0..n {
+            let d = t.exact.get(o).copied().unwrap_or(t.d_max);
+            set(&mut t.fixed, o, libm::round(d * scale) as u64);
+            set(&mut t.inv_len, o, quantize_ratio(d_min / d));
+            set(&mut t.len_ratio, o, quantize_ratio(d / t.d_max));
+        }
+        t
+    }
+
+    /// Number of offsets in the window.
+    #[inline]
+    pub fn count(&self) -> usize {
+        usize::from(self.count)
+    }
+
+    /// Row and column step of offset `o`.
+    #[inline]
+    pub fn step(&self, o: usize) -> (i32, i32) {
+        (
+            i32::from(self.dj.get(o).copied().unwrap_or(0)),
+            i32::from(self.dk.get(o).copied().unwrap_or(0)),
+        )
+    }
+
+    /// Dense-index difference of offset `o` (next plane included).
+    #[inline]
+    pub fn delta(&self, o: usize) -> i32 {
+        self.delta.get(o).copied().unwrap_or(0)
+    }
+
+    /// Exact move length of offset `o`.
+    #[inline]
+    pub fn exact(&self, o: usize) -> f64 {
+        self.exact.get(o).copied().unwrap_or(0.0)
+    }
+
+    /// Move length of offset `o` in `f32` (the reference kernel).
+    #[inline]
+    pub fn single(&self, o: usize) -> f32 {
+        self.single.get(o).copied().unwrap_or(0.0)
+    }
+
+    /// Move length of offset `o` in fixed point ([`LENGTH_FRAC_BITS`]).
+    #[inline]
+    pub fn fixed(&self, o: usize) -> u64 {
+        self.fixed.get(o).copied().unwrap_or(0)
+    }
+
+    /// `d_min / D(o)` in Q16 (at most 65535): the distance part of η = S / (D·Q).
+    #[inline]
+    pub fn inv_len(&self, o: usize) -> u16 {
+        self.inv_len.get(o).copied().unwrap_or(0)
+    }
+
+    /// `D(o) / d_max` in Q16: the distance part of the paper's literal H = D·S·Q.
+    #[inline]
+    pub fn len_ratio(&self, o: usize) -> u16 {
+        self.len_ratio.get(o).copied().unwrap_or(0)
+    }
+
+    /// Converts a fixed-point length back to world units.
+    pub fn fixed_to_world(&self, len: u64) -> f64 {
+        libm::ldexp(len as f64, -(LENGTH_FRAC_BITS as i32)) * self.d_max
+    }
+
+    /// Converts a world length to fixed point (rounded; saturates at `u64::MAX`).
+    pub fn world_to_fixed(&self, len: f64) -> u64 {
+        let v = libm::round(libm::ldexp(len / self.d_max, LENGTH_FRAC_BITS as i32));
+        if v >= 1.8e19 {
+            u64::MAX
+        } else {
+            v.max(0.0) as u64
+        }
+    }
+}
+
+impl Default for Offsets {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// A ratio in (0, 1] as Q16, at least 1 so that a feasible move never weighs zero.
+pub(crate) fn quantize_ratio(x: f64) -> u16 {
+    let v = libm::round(x * 65535.0);
+    if v >= 65535.0 {
+        u16::MAX
+    } else if v >= 1.0 {
+        v as u16
+    } else {
+        1
+    }
+}
+
+fn set<T: Copy>(arr: &mut [T], i: usize, v: T) {
+    if let Some(slot) = arr.get_mut(i) {
+        *slot = v;
+    }
+}

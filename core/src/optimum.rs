@@ -1,0 +1,119 @@
+//! The exact grid optimum: dynamic programming over the planes (SPEC §2).
+//!
+//! The grid is a layered DAG (every move goes from plane i to plane i+1), so the shortest
+//! valid path is one backward sweep: the cost-to-goal of a live point is the minimum over
+//! its feasible moves of the move's exact length plus the target's cost. O(live × window),
+//! no recursion, no priority queue. It is the yardstick for every colony and a planner in
+//! its own right.
+
+use crate::grid::Grid;
+use crate::path::GridPath;
+use core::fmt;
+use heapless::Vec;
+
+/// Why no optimum was produced.
+#[non_exhaustive]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OptimumError {
+    /// The grid has not been built.
+    GridNotBuilt,
+    /// No valid path exists.
+    Unreachable,
+    /// The path has more points than the capacity `M` of the result.
+    PathTooLong,
+}
+
+impl fmt::Display for OptimumError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            OptimumError::GridNotBuilt => write!(f, "the grid has not been built"),
+            OptimumError::Unreachable => write!(f, "the goal is unreachable from the start"),
+            OptimumError::PathTooLong => write!(f, "the path exceeds the result capacity"),
+        }
+    }
+}
+
+impl core::error::Error for OptimumError {}
+
+/// Scratch storage for the sweep: a cost and a choice per live point (capacity `L`, as the
+/// grid's).
+#[derive(Clone, Debug)]
+pub struct GridOptimum<const L: usize> {
+    cost: [f64; L],
+    choice: [u8; L],
+}
+
+impl<const L: usize> GridOptimum<L> {
+    /// Empty scratch; `const` so it can be a `static`.
+    pub const fn new() -> Self {
+        GridOptimum {
+            cost: [0.0; L],
+            choice: [0; L],
+        }
+    }
+
+    /// The shortest valid path of `grid` (ties: the lowest offset at each point).
+    pub fn solve<const P: usize, const W: usize, const M: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+    ) -> Result<GridPath<M>, OptimumError> {
+        let frame = *grid.frame().ok_or(OptimumError::GridNotBuilt)?;
+        let planes = frame.dims()[0];
+        let goal = grid.goal();
+        for i in (0..planes).rev() {
+            for g in frame.plane_range(i) {
+                let Some(r) = grid.rank(g) else { continue };
+                let (c, o) = if g == goal {
+                    (0.0, 0)
+                } else {
+                    self.best_move(grid, g)
+                };
+                if let (Some(cs), Some(ch)) = (
+                    self.cost.get_mut(r as usize),
+                    self.choice.get_mut(r as usize),
+                ) {
+                    *cs = c;
+                    *ch = o;
+                }
+            }
+        }
+        let start = grid.start();
+        let Some(mut r) = grid.rank(start) else {
+            return Err(OptimumError::Unreachable);
+        };
+        let mut moves: Vec<u8, M> = Vec::new();
+        let mut at = start;
+        for _ in 1..planes {
+            let o = self.choice.get(r as usize).copied().unwrap_or(0);
+            moves.push(o).map_err(|_| OptimumError::PathTooLong)?;
+            at = grid.target(at, usize::from(o));
+            r = grid.rank(at).ok_or(OptimumError::Unreachable)?;
+        }
+        GridPath::from_moves(grid, &moves).ok_or(OptimumError::PathTooLong)
+    }
+
+    /// Cheapest feasible move from live `g` (strictly smaller wins, so ties keep the lowest
+    /// offset). Infinite cost when the point has no move, which a live point never has.
+    fn best_move<const P: usize, const W: usize>(&self, grid: &Grid<P, L, W>, g: u32) -> (f64, u8) {
+        let mut best = (f64::INFINITY, 0u8);
+        let mut m = grid.mask(g);
+        while m != 0 {
+            let o = m.trailing_zeros() as usize;
+            m &= m - 1;
+            let t = grid.target(g, o);
+            let Some(rt) = grid.rank(t) else { continue };
+            let c = grid.offsets().exact(o)
+                + self.cost.get(rt as usize).copied().unwrap_or(f64::INFINITY);
+            if c < best.0 {
+                best = (c, o as u8);
+            }
+        }
+        best
+    }
+}
+
+impl<const L: usize> Default for GridOptimum<L> {
+    fn default() -> Self {
+        Self::new()
+    }
+}

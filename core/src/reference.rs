@@ -1,0 +1,108 @@
+//! The paper's experiment as constants (SPEC §1), and capacity presets.
+//!
+//! `scenes/paper.toml` is the same scene as a file; a test keeps the two identical. The
+//! firmware plans this scene without a file system, and the capacities below are sized so
+//! that the whole planner for it fits the RAM budget of a small Cortex-M.
+
+use crate::colony::{Colony, Fixed, Float};
+use crate::grid::{Grid, words_for};
+use crate::optimum::GridOptimum;
+use crate::path::GridPath;
+use crate::scene::{MainAxis, SceneParams};
+
+/// The paper scene's grid and endpoints (bounds, spacing, window and clearance are the
+/// project's reference choice; S and G are the paper's).
+pub const PAPER_PARAMS: SceneParams = SceneParams {
+    main_axis: MainAxis::X,
+    bounds_min: [1.0, 0.0, 1.0],
+    bounds_max: [21.0, 20.0, 11.0],
+    spacing: [1.0, 1.0, 1.0],
+    window: [3, 3],
+    clearance: 0.3,
+    start: [1.0, 4.0, 2.0],
+    goal: [21.0, 14.0, 1.0],
+};
+
+/// The paper's three frustum obstacles, vertices as printed in the paper.
+pub const PAPER_OBSTACLES: [[[f64; 3]; 8]; 3] = [
+    [
+        [4., 4., 1.],
+        [4., 8., 1.],
+        [8., 4., 1.],
+        [8., 8., 1.],
+        [5., 5., 4.],
+        [7., 5., 4.],
+        [5., 7., 4.],
+        [7., 7., 4.],
+    ],
+    [
+        [10., 8., 1.25],
+        [10., 12., 1.25],
+        [14., 8., 1.25],
+        [14., 12., 1.25],
+        [11., 9., 5.],
+        [11., 11., 5.],
+        [13., 9., 5.],
+        [13., 11., 5.],
+    ],
+    [
+        [16., 12., 1.5],
+        [16., 16., 1.5],
+        [20., 12., 1.5],
+        [20., 16., 1.5],
+        [17., 13., 6.],
+        [17., 15., 6.],
+        [19., 13., 6.],
+        [19., 15., 6.],
+    ],
+];
+
+/// Grid points of the smallest capacity preset: the paper grid has 21 × 21 × 11 = 4851.
+pub const SMALL_POINTS: usize = 4864;
+/// Live points of the smallest preset (the paper grid has fewer; see the README).
+pub const SMALL_LIVE: usize = 3328;
+/// Moves per path of the smallest preset (the paper grid needs 20).
+pub const SMALL_MOVES: usize = 24;
+/// Ants of the smallest preset.
+pub const SMALL_ANTS: usize = 24;
+/// Ants of the host preset.
+pub const HOST_ANTS: usize = 64;
+/// Iterations of history of the smallest preset.
+pub const SMALL_ITERATIONS: usize = 128;
+
+/// Grid points of the host preset.
+pub const HOST_POINTS: usize = 65_536;
+/// Live points of the host preset.
+pub const HOST_LIVE: usize = 65_536;
+/// Moves per path of the host preset.
+pub const HOST_MOVES: usize = 255;
+/// Iterations of history of the host preset.
+pub const HOST_ITERATIONS: usize = 1024;
+
+/// A grid sized for the paper scene on a microcontroller.
+pub type SmallGrid = Grid<SMALL_POINTS, SMALL_LIVE, { words_for(SMALL_POINTS) }>;
+/// The fixed-point colony for [`SmallGrid`].
+pub type SmallColony = Colony<Fixed, SMALL_POINTS, SMALL_MOVES, SMALL_ANTS, SMALL_ITERATIONS>;
+/// The `f32` reference colony for [`SmallGrid`].
+pub type SmallFloatColony = Colony<Float, SMALL_POINTS, SMALL_MOVES, SMALL_ANTS, SMALL_ITERATIONS>;
+/// Optimum scratch for [`SmallGrid`].
+pub type SmallOptimum = GridOptimum<SMALL_LIVE>;
+/// A path on [`SmallGrid`].
+pub type SmallPath = GridPath<{ SMALL_MOVES + 1 }>;
+
+/// A grid for host tools (about 0.6 MB: allocate it on the heap).
+pub type HostGrid = Grid<HOST_POINTS, HOST_LIVE, { words_for(HOST_POINTS) }>;
+/// The fixed-point colony for [`HostGrid`].
+pub type HostColony = Colony<Fixed, HOST_POINTS, HOST_MOVES, HOST_ANTS, HOST_ITERATIONS>;
+/// The `f32` reference colony for [`HostGrid`].
+pub type HostFloatColony = Colony<Float, HOST_POINTS, HOST_MOVES, HOST_ANTS, HOST_ITERATIONS>;
+/// Optimum scratch for [`HostGrid`].
+pub type HostOptimum = GridOptimum<HOST_LIVE>;
+/// A path on [`HostGrid`].
+pub type HostPath = GridPath<{ HOST_MOVES + 1 }>;
+
+/// The paper scene, validated.
+pub fn paper_scene() -> Result<crate::scene::Scene, crate::scene::SceneError> {
+    let [a, b, c] = &PAPER_OBSTACLES;
+    crate::scene::Scene::new_checked(PAPER_PARAMS, &[a, b, c])
+}
