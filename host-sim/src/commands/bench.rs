@@ -1,0 +1,166 @@
+//! `host-sim bench`: the paper's Table 5 on a defined grid (SPEC §7). Run r uses seed r.
+//!
+//! Runs go through rayon in parallel; results are collected in seed order, so the
+//! statistics do not depend on thread timing (only `mean_time_ms` does).
+
+use super::ColonyFlags;
+use crate::cli::CommonFlags;
+use crate::error::CliError;
+use crate::output::{Mode, Report};
+use crate::planner::{Method, Outcome, Prepared, Request, config_for, run as run_plan};
+use crate::scene_file::SceneFile;
+use crate::stats::Summary;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::json;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Arguments of `bench`.
+#[derive(clap::Args, Debug)]
+pub struct BenchArgs {
+    /// Scene file (TOML, SPEC §1).
+    pub scene: PathBuf,
+    /// Runs per colony; run r uses seed r.
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub runs: u64,
+    /// Colony options.
+    #[command(flatten)]
+    pub colony: ColonyFlags,
+    /// Output flags.
+    #[command(flatten)]
+    pub common: CommonFlags,
+}
+
+impl BenchArgs {
+    /// Output mode.
+    pub fn mode(&self) -> Mode {
+        self.common.mode()
+    }
+}
+
+/// Runs `bench`.
+pub fn run(a: &BenchArgs) -> Result<Report, CliError> {
+    let mut file = SceneFile::load(&a.scene)?;
+    a.colony.apply(&mut file);
+    let p = Prepared::new(file, a.colony.heuristic)?;
+    let optimal = timed_optimum(&p)?;
+    let bar = progress(a, 2 * a.runs);
+    let mut rows = Vec::new();
+    for method in [Method::Improved, Method::Classic] {
+        let outcomes = batch(&p, method, a, &bar)?;
+        let runs: Vec<(f64, f64)> = outcomes.iter().map(|o| (o.length, o.millis)).collect();
+        let summary =
+            Summary::of(&runs, optimal.length).ok_or_else(|| CliError::internal("no runs"))?;
+        rows.push((method, summary));
+    }
+    bar.finish_and_clear();
+    Ok(report(a, &p, &optimal, &rows))
+}
+
+/// The optimum, timed over a few repetitions (it is fast and deterministic).
+fn timed_optimum(p: &Prepared) -> Result<Outcome, CliError> {
+    let req = Request {
+        method: Method::Optimal,
+        config: p.file.improved,
+        kernel: Default::default(),
+        seed: 0,
+    };
+    let mut best = run_plan(p, &req)?;
+    for _ in 0..4 {
+        let again = run_plan(p, &req)?;
+        best.millis = best.millis.min(again.millis);
+    }
+    Ok(best)
+}
+
+fn batch(
+    p: &Prepared,
+    method: Method,
+    a: &BenchArgs,
+    bar: &ProgressBar,
+) -> Result<Vec<Outcome>, CliError> {
+    let config = config_for(&p.file, method);
+    (1..=a.runs)
+        .into_par_iter()
+        .map(|seed| {
+            let req = Request {
+                method,
+                config,
+                kernel: a.colony.kernel,
+                seed,
+            };
+            let out = run_plan(p, &req);
+            bar.inc(1);
+            out
+        })
+        .collect()
+}
+
+fn progress(a: &BenchArgs, total: u64) -> ProgressBar {
+    if a.common.quiet {
+        return ProgressBar::hidden();
+    }
+    // indicatif draws only when stderr is a terminal.
+    let bar = ProgressBar::new(total);
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} runs {elapsed}") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+fn report(a: &BenchArgs, p: &Prepared, opt: &Outcome, rows: &[(Method, Summary)]) -> Report {
+    let mut algorithms = serde_json::Map::new();
+    for (m, s) in rows {
+        algorithms.insert(m.name().to_string(), s.json());
+    }
+    let json = json!({
+        "scene": p.file.name,
+        "runs": a.runs,
+        "optimum": opt.length,
+        "algorithms": algorithms,
+        "optimum_time_ms": opt.millis,
+        "grid_build_ms": p.build_ms,
+        "kernel": a.colony.kernel.name(),
+        "preset": p.file.preset.name(),
+        "threads": rayon::current_num_threads(),
+    });
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "scene {}: {} points ({} live), grid built in {:.1} ms; {} runs per colony (seeds 1..={}), {} kernel, improved preset {}",
+        p.file.name,
+        p.stats.points,
+        p.stats.live,
+        p.build_ms,
+        a.runs,
+        a.runs,
+        a.colony.kernel.name(),
+        p.file.preset.name()
+    );
+    let _ = writeln!(t);
+    let _ = writeln!(
+        t,
+        "{:<10} {:>9} {:>9} {:>9} {:>8} {:>8} {:>9}",
+        "algorithm", "mean", "best", "worst", "std", "optimal", "ms/run"
+    );
+    for (m, s) in rows {
+        let _ = writeln!(
+            t,
+            "{:<10} {:>9.4} {:>9.4} {:>9.4} {:>8.4} {:>7.0}% {:>9.3}",
+            m.name(),
+            s.mean,
+            s.min,
+            s.max,
+            s.std,
+            s.optimal_share * 100.0,
+            s.mean_time_ms
+        );
+    }
+    let _ = writeln!(
+        t,
+        "{:<10} {:>9.4} {:>9} {:>9} {:>8} {:>8} {:>9.3}",
+        "optimum", opt.length, "-", "-", "-", "-", opt.millis
+    );
+    Report { json, text: t }
+}

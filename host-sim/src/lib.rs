@@ -1,0 +1,14 @@
+//! # host-sim
+//!
+//! The host simulator of spacearm: a thin command line over library code (ripgrep-style).
+//! [`cli`] parses arguments and dispatches; each command in [`commands`] does its work
+//! through [`planner`] (grids and runs) and [`scene_file`] (TOML scenes), and reports
+//! through [`output`]. The JSON printed with `--json` is an interface (SPEC §7).
+
+pub mod cli;
+pub mod commands;
+pub mod error;
+pub mod output;
+pub mod planner;
+pub mod scene_file;
+pub mod stats;

@@ -1,0 +1,262 @@
+//! Running the core's planners on the host: one place that builds grids and runs colonies
+//! or the optimum, used by every command.
+
+use crate::error::CliError;
+use crate::scene_file::SceneFile;
+use spacearm_core::colony::{Algorithm, ColonyConfig, Kernel};
+use spacearm_core::grid::{GridStats, Heuristic};
+use spacearm_core::reference::{HostColony, HostFloatColony, HostGrid, HostOptimum, HostPath};
+use spacearm_core::scene::SceneField;
+use std::time::Instant;
+
+/// Which planner to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    /// The improved ant colony (SPEC §3).
+    Improved,
+    /// The classic Ant System (SPEC §4).
+    Classic,
+    /// The exact grid optimum (dynamic programming).
+    Optimal,
+}
+
+impl Method {
+    /// Name used in output.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Improved => "improved",
+            Method::Classic => "classic",
+            Method::Optimal => "optimal",
+        }
+    }
+}
+
+/// Which colony arithmetic to use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum KernelChoice {
+    /// Integer / fixed point: the flight kernel.
+    #[default]
+    Fixed,
+    /// `f32`: the reference kernel.
+    F32,
+}
+
+impl KernelChoice {
+    /// Name used in output.
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelChoice::Fixed => "fixed",
+            KernelChoice::F32 => "f32",
+        }
+    }
+}
+
+/// Which η the grid holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum HeuristicChoice {
+    /// η = S / (D·Q) (project default).
+    #[default]
+    Ratio,
+    /// The paper's literal H = D·S·Q.
+    Product,
+}
+
+impl From<HeuristicChoice> for Heuristic {
+    fn from(h: HeuristicChoice) -> Heuristic {
+        match h {
+            HeuristicChoice::Ratio => Heuristic::Ratio,
+            HeuristicChoice::Product => Heuristic::Product,
+        }
+    }
+}
+
+/// A scene with its grid built, ready for any number of runs.
+pub struct Prepared {
+    /// The scene file.
+    pub file: SceneFile,
+    /// The built grid (about 0.6 MB, on the heap).
+    pub grid: Box<HostGrid>,
+    /// What the build found.
+    pub stats: GridStats,
+    /// Build time in milliseconds.
+    pub build_ms: f64,
+}
+
+impl Prepared {
+    /// Builds the grid; a grid too large or an unreachable goal is bad input (exit 2).
+    pub fn new(file: SceneFile, heuristic: HeuristicChoice) -> Result<Prepared, CliError> {
+        let mut grid = Box::new(HostGrid::new());
+        let t = Instant::now();
+        let stats = grid
+            .build(&file.scene, heuristic.into())
+            .map_err(|e| file.field_error(SceneField::Spacing, &e.to_string()))?;
+        let build_ms = t.elapsed().as_secs_f64() * 1e3;
+        if !stats.reachable {
+            return Err(file.field_error(
+                SceneField::Goal,
+                "grid.goal: unreachable from the start by valid moves on this grid",
+            ));
+        }
+        Ok(Prepared {
+            file,
+            grid,
+            stats,
+            build_ms,
+        })
+    }
+}
+
+/// One planning request.
+#[derive(Clone, Copy, Debug)]
+pub struct Request {
+    /// Planner.
+    pub method: Method,
+    /// Colony configuration (ignored by `Optimal`).
+    pub config: ColonyConfig,
+    /// Colony arithmetic (ignored by `Optimal`).
+    pub kernel: KernelChoice,
+    /// Seed (ignored by `Optimal`).
+    pub seed: u64,
+}
+
+/// What a run produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// Dense grid indices, start first.
+    pub points: Vec<u32>,
+    /// World points, start first.
+    pub world: Vec<[f64; 3]>,
+    /// Exact length.
+    pub length: f64,
+    /// Iteration of the best path (0 for the optimum).
+    pub best_iteration: u32,
+    /// Best length after each iteration (empty for the optimum).
+    pub history: Vec<f64>,
+    /// SPEC §5 hash.
+    pub hash: u64,
+    /// Wall time of the run in milliseconds (not part of the result's identity).
+    pub millis: f64,
+}
+
+impl Outcome {
+    /// Equality of everything but the timing, bit for bit.
+    pub fn same_bits(&self, other: &Outcome) -> bool {
+        self.points == other.points
+            && self.length.to_bits() == other.length.to_bits()
+            && self.best_iteration == other.best_iteration
+            && self.hash == other.hash
+            && self.history.len() == other.history.len()
+            && self
+                .history
+                .iter()
+                .zip(&other.history)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+
+    /// The hash as 16 hex digits.
+    pub fn hash_hex(&self) -> String {
+        format!("{:016x}", self.hash)
+    }
+}
+
+/// Runs one request on a prepared scene.
+pub fn run(p: &Prepared, req: &Request) -> Result<Outcome, CliError> {
+    let t = Instant::now();
+    let (path, best_iteration, history) = match (req.method, req.kernel) {
+        (Method::Optimal, _) => {
+            let mut opt = Box::new(HostOptimum::new());
+            let path: HostPath = opt
+                .solve(&p.grid)
+                .map_err(|e| CliError::input(format!("{}: {e}", p.file.path.display())))?;
+            (path, 0, Vec::new())
+        }
+        (m, KernelChoice::Fixed) => colony_run(p, Box::new(HostColony::new()), m, req)?,
+        (m, KernelChoice::F32) => colony_run(p, Box::new(HostFloatColony::new()), m, req)?,
+    };
+    let millis = t.elapsed().as_secs_f64() * 1e3;
+    Ok(Outcome {
+        points: path.points().to_vec(),
+        world: path
+            .points()
+            .iter()
+            .map(|&g| {
+                let w = p.grid.world(g);
+                [w.x, w.y, w.z]
+            })
+            .collect(),
+        length: path.length(),
+        best_iteration,
+        history,
+        hash: path.hash(&p.grid),
+        millis,
+    })
+}
+
+type HostColonyOf<K> = spacearm_core::colony::Colony<
+    K,
+    { spacearm_core::reference::HOST_POINTS },
+    { spacearm_core::reference::HOST_MOVES },
+    { spacearm_core::reference::HOST_ANTS },
+    { spacearm_core::reference::HOST_ITERATIONS },
+>;
+
+fn colony_run<K: Kernel>(
+    p: &Prepared,
+    mut colony: Box<HostColonyOf<K>>,
+    method: Method,
+    req: &Request,
+) -> Result<(HostPath, u32, Vec<f64>), CliError> {
+    let mut config = req.config;
+    config.algorithm = match method {
+        Method::Classic => Algorithm::Classic,
+        _ => Algorithm::Improved,
+    };
+    let bad = |e: spacearm_core::colony::ColonyError| {
+        CliError::input(format!("{}: {e}", p.file.path.display()))
+    };
+    colony.start(&p.grid, &config, req.seed).map_err(bad)?;
+    colony.run(&p.grid).map_err(bad)?;
+    let best = colony
+        .best()
+        .ok_or_else(|| CliError::internal("a finished run has no best path"))?;
+    let iteration = best.iteration;
+    let path: HostPath = colony
+        .best_path(&p.grid)
+        .ok_or_else(|| CliError::internal("the best path is not a valid grid path"))?;
+    Ok((path, iteration, colony.history().to_vec()))
+}
+
+/// The configuration `method` runs with for a scene file: the file's improved settings
+/// (`[aco]`), or the classic standard values.
+pub fn config_for(file: &SceneFile, method: Method) -> ColonyConfig {
+    match method {
+        Method::Classic => ColonyConfig::classic(),
+        _ => file.improved,
+    }
+}
+
+/// Independent validity check of a world path against the scene geometry (not the grid's
+/// masks): endpoints, one plane per step, window, free points, clear segments.
+pub fn path_is_valid(p: &Prepared, o: &Outcome) -> bool {
+    let frame = match p.grid.frame() {
+        Some(f) => *f,
+        None => return false,
+    };
+    let scene = &p.file.scene;
+    let window = scene.params().window;
+    let coords: Vec<[u32; 3]> = o.points.iter().map(|&g| frame.coord(g)).collect();
+    let ends = o.points.first() == Some(&p.grid.start()) && o.points.last() == Some(&p.grid.goal());
+    let steps = coords.windows(2).all(|w| {
+        w[1][0] == w[0][0] + 1
+            && w[1][1].abs_diff(w[0][1]) <= u32::from(window[0])
+            && w[1][2].abs_diff(w[0][2]) <= u32::from(window[1])
+    });
+    let pts: Vec<_> = o
+        .world
+        .iter()
+        .map(|q| spacearm_core::geometry::vec3(*q))
+        .collect();
+    let free = pts.iter().all(|q| scene.is_free(q));
+    let clear = pts.windows(2).all(|w| scene.segment_is_clear(&w[0], &w[1]));
+    ends && steps && free && clear && coords.len() == frame.dims()[0] as usize
+}

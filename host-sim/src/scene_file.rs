@@ -1,0 +1,247 @@
+//! Scene files (SPEC §1): TOML through serde, validated by the core, with errors that name
+//! the file, the line and the field.
+
+use crate::error::CliError;
+use serde::Deserialize;
+use spacearm_core::colony::{ColonyConfig, Preset};
+use spacearm_core::scene::{MainAxis, Scene, SceneError, SceneField, SceneParams};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileScene {
+    name: Spanned<String>,
+    grid: Spanned<FileGrid>,
+    #[serde(default, rename = "obstacle")]
+    obstacles: Vec<Spanned<FileObstacle>>,
+    #[serde(default)]
+    aco: Option<Spanned<FileAco>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileGrid {
+    main_axis: Spanned<String>,
+    bounds: Spanned<FileBounds>,
+    spacing: Spanned<[f64; 3]>,
+    window: Spanned<[u16; 2]>,
+    clearance: Spanned<f64>,
+    start: Spanned<[f64; 3]>,
+    goal: Spanned<[f64; 3]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileBounds {
+    min: [f64; 3],
+    max: [f64; 3],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileObstacle {
+    vertices: Vec<[f64; 3]>,
+}
+
+/// The optional `[aco]` table: a preset, a seed, and overrides of the improved colony.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct FileAco {
+    preset: Option<Spanned<String>>,
+    seed: Option<u64>,
+    ants: Option<u16>,
+    iterations: Option<u16>,
+    q0: Option<f64>,
+    local_decay: Option<f64>,
+    rho: Option<f64>,
+    k: Option<f64>,
+    tau0_ratio: Option<f64>,
+    tau_min_ratio: Option<f64>,
+}
+
+/// A loaded scene: the validated core scene plus what the file says about the colony.
+#[derive(Clone, Debug)]
+pub struct SceneFile {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// The scene's `name`.
+    pub name: String,
+    /// The validated scene.
+    pub scene: Scene,
+    /// The improved colony's preset (`[aco] preset`, default `tuned`).
+    pub preset: Preset,
+    /// The improved colony's configuration: the preset with the file's overrides.
+    pub improved: ColonyConfig,
+    /// `[aco] seed`, default 1.
+    pub seed: u64,
+    /// Points errors found later (grid build, reachability) at the right line.
+    locator: Locator,
+}
+
+/// The file's text and the spans of its fields.
+#[derive(Clone, Debug)]
+struct Locator {
+    path: PathBuf,
+    text: String,
+    spans: FieldSpans,
+}
+
+#[derive(Clone, Debug, Default)]
+struct FieldSpans {
+    grid: Range<usize>,
+    bounds: Range<usize>,
+    spacing: Range<usize>,
+    window: Range<usize>,
+    clearance: Range<usize>,
+    start: Range<usize>,
+    goal: Range<usize>,
+    obstacles: Vec<Range<usize>>,
+}
+
+impl SceneFile {
+    /// Reads and validates a scene file; every failure is a bad-input error (exit code 2).
+    pub fn load(path: &Path) -> Result<SceneFile, CliError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CliError::input(format!("{}: cannot read: {e}", path.display())))?;
+        Self::parse(path, text)
+    }
+
+    /// Parses scene text (`path` is used in messages only).
+    pub fn parse(path: &Path, text: String) -> Result<SceneFile, CliError> {
+        let file: FileScene = toml::from_str(&text).map_err(|e| {
+            let line = e.span().map(|s| line_of(&text, s.start));
+            located(path, line, e.message().trim())
+        })?;
+        let spans = FieldSpans {
+            grid: file.grid.span(),
+            bounds: file.grid.get_ref().bounds.span(),
+            spacing: file.grid.get_ref().spacing.span(),
+            window: file.grid.get_ref().window.span(),
+            clearance: file.grid.get_ref().clearance.span(),
+            start: file.grid.get_ref().start.span(),
+            goal: file.grid.get_ref().goal.span(),
+            obstacles: file.obstacles.iter().map(Spanned::span).collect(),
+        };
+        let g = file.grid.get_ref();
+        let main_axis = match g.main_axis.get_ref().as_str() {
+            "x" => MainAxis::X,
+            "start-goal" => MainAxis::StartGoal,
+            other => {
+                return Err(located(
+                    path,
+                    Some(line_of(&text, g.main_axis.span().start)),
+                    &format!("grid.main_axis: expected \"x\" or \"start-goal\", found {other:?}"),
+                ));
+            }
+        };
+        let params = SceneParams {
+            main_axis,
+            bounds_min: g.bounds.get_ref().min,
+            bounds_max: g.bounds.get_ref().max,
+            spacing: *g.spacing.get_ref(),
+            window: *g.window.get_ref(),
+            clearance: *g.clearance.get_ref(),
+            start: *g.start.get_ref(),
+            goal: *g.goal.get_ref(),
+        };
+        let verts: Vec<&[[f64; 3]]> = file
+            .obstacles
+            .iter()
+            .map(|o| o.get_ref().vertices.as_slice())
+            .collect();
+        let (preset, improved, seed) = colony_settings(path, &text, file.aco.as_ref())?;
+        let name = file.name.get_ref().clone();
+        let locator = Locator {
+            path: path.to_path_buf(),
+            text,
+            spans,
+        };
+        let scene = Scene::new_checked(params, &verts)
+            .map_err(|e| locator.field_error(e.field(), &e.to_string()))?;
+        Ok(SceneFile {
+            path: path.to_path_buf(),
+            name,
+            scene,
+            preset,
+            improved,
+            seed,
+            locator,
+        })
+    }
+
+    /// A scene error, located at the line of the field it is about.
+    pub fn scene_error(&self, e: &SceneError) -> CliError {
+        self.locator.field_error(e.field(), &e.to_string())
+    }
+
+    /// An error about `field`, located at its line.
+    pub fn field_error(&self, field: SceneField, message: &str) -> CliError {
+        self.locator.field_error(field, message)
+    }
+}
+
+impl Locator {
+    fn field_error(&self, field: SceneField, message: &str) -> CliError {
+        let s = &self.spans;
+        let span = match field {
+            SceneField::Bounds => &s.bounds,
+            SceneField::Spacing => &s.spacing,
+            SceneField::Window => &s.window,
+            SceneField::Clearance => &s.clearance,
+            SceneField::Start => &s.start,
+            SceneField::Goal => &s.goal,
+            SceneField::Obstacle(i) => s.obstacles.get(usize::from(i)).unwrap_or(&s.grid),
+            _ => &s.grid,
+        };
+        located(&self.path, Some(line_of(&self.text, span.start)), message)
+    }
+}
+
+fn colony_settings(
+    path: &Path,
+    text: &str,
+    aco: Option<&Spanned<FileAco>>,
+) -> Result<(Preset, ColonyConfig, u64), CliError> {
+    let empty = FileAco::default();
+    let a = aco.map_or(&empty, |s| s.get_ref());
+    let preset = match a.preset.as_ref().map(|p| (p.get_ref().as_str(), p.span())) {
+        None | Some(("tuned", _)) => Preset::Tuned,
+        Some(("paper", _)) => Preset::Paper,
+        Some((other, span)) => {
+            return Err(located(
+                path,
+                Some(line_of(text, span.start)),
+                &format!("aco.preset: expected \"paper\" or \"tuned\", found {other:?}"),
+            ));
+        }
+    };
+    let mut c = ColonyConfig::improved(preset);
+    c.ants = a.ants.unwrap_or(c.ants);
+    c.iterations = a.iterations.unwrap_or(c.iterations);
+    c.q0 = a.q0.unwrap_or(c.q0);
+    c.local_decay = a.local_decay.unwrap_or(c.local_decay);
+    c.rho = a.rho.unwrap_or(c.rho);
+    c.deposit = a.k.unwrap_or(c.deposit);
+    c.tau0_ratio = a.tau0_ratio.unwrap_or(c.tau0_ratio);
+    c.tau_min_ratio = a.tau_min_ratio.unwrap_or(c.tau_min_ratio);
+    if let Err(e) = c.validate() {
+        let line = aco.map(|s| line_of(text, s.span().start));
+        return Err(located(path, line, &format!("aco: {e}")));
+    }
+    Ok((preset, c, a.seed.unwrap_or(1)))
+}
+
+/// 1-based line of byte offset `at`.
+fn line_of(text: &str, at: usize) -> usize {
+    text.get(..at).map_or(1, |s| s.matches('\n').count() + 1)
+}
+
+fn located(path: &Path, line: Option<usize>, message: &str) -> CliError {
+    let msg = message.replace('\n', " ");
+    match line {
+        Some(l) => CliError::input(format!("{}:{l}: {msg}", path.display())),
+        None => CliError::input(format!("{}: {msg}", path.display())),
+    }
+}
