@@ -1,0 +1,109 @@
+//! `host-sim kinematics`: forward kinematics, Jm, Jb, Hb, Hbm, J* and the induced base twist
+//! at one state, in f64 and the inertial frame (SPEC section 7).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use serde_json::json;
+use spacearm_core::kinematics::{BasePose, JOINTS, JointVector, KinematicState};
+
+use super::{parse_list, pretty, rows};
+use crate::model_file::load_model;
+
+/// Arguments of `host-sim kinematics`.
+#[derive(Args, Debug, Clone)]
+pub struct KinematicsArgs {
+    /// Joint angles q1,…,q7 (rad).
+    #[arg(long, value_name = "Q1,...,Q7", allow_hyphen_values = true)]
+    pub q: String,
+    /// Position of the base centre of mass x,y,z (m).
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        allow_hyphen_values = true,
+        default_value = "0,0,0"
+    )]
+    pub base_pos: String,
+    /// Base attitude w,x,y,z (Hamilton, scalar first, body-to-inertial); normalised if its
+    /// norm is within 1e-3 of 1, rejected otherwise.
+    #[arg(
+        long,
+        value_name = "W,X,Y,Z",
+        allow_hyphen_values = true,
+        default_value = "1,0,0,0"
+    )]
+    pub base_quat: String,
+    /// Model file (default: models/srs7.toml of the repository, else the built-in copy).
+    #[arg(long, value_name = "FILE")]
+    pub model: Option<PathBuf>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses the base pose options.
+pub fn parse_base_pose(pos: &str, quat: &str) -> Result<BasePose<f64>, String> {
+    let [x, y, z] = parse_list::<3>(pos, "base-pos")?;
+    let [w, i, j, k] = parse_list::<4>(quat, "base-quat")?;
+    let q = Quaternion::new(w, i, j, k);
+    let n = q.norm();
+    if (n - 1.0).abs() > 1e-3 {
+        return Err(format!(
+            "--base-quat must be a unit quaternion (norm {n:.6})"
+        ));
+    }
+    Ok(BasePose {
+        position: Vector3::new(x, y, z),
+        orientation: UnitQuaternion::new_normalize(q),
+    })
+}
+
+/// The state as the JSON value of SPEC section 7.
+pub fn kinematics_json(s: &KinematicState<f64>) -> serde_json::Value {
+    let r = &s.fk.end_effector.position;
+    json!({
+        "r_e": [r.x, r.y, r.z],
+        "R_e": rows(&s.fk.end_effector.rotation),
+        "Jm": rows(&s.jm),
+        "Jb": rows(&s.jb),
+        "Hb": rows(&s.hb),
+        "Hbm": rows(&s.hbm),
+        "Jstar": rows(&s.jstar),
+        "base_twist_per_qdot": rows(&s.base_twist_per_qdot),
+    })
+}
+
+fn kinematics_text(s: &KinematicState<f64>, name: &str, q: &JointVector<f64>) -> String {
+    let r = &s.fk.end_effector.position;
+    let qs: Vec<String> = q.iter().map(|x| format!("{x:.6}")).collect();
+    let mut out = format!("model {name}, q = [{}] rad\n", qs.join(", "));
+    out += &format!("r_e (m): [{:.6}, {:.6}, {:.6}]\n", r.x, r.y, r.z);
+    let blocks = [
+        ("R_e", pretty(&s.fk.end_effector.rotation, "    ")),
+        ("Jm (fixed-base Jacobian, [v; w])", pretty(&s.jm, "    ")),
+        ("Jb", pretty(&s.jb, "    ")),
+        ("Hb (momentum about the base CoM)", pretty(&s.hb, "    ")),
+        ("Hbm", pretty(&s.hbm, "    ")),
+        ("Jstar (generalized Jacobian)", pretty(&s.jstar, "    ")),
+        (
+            "base twist per qdot (-Hb^-1 Hbm)",
+            pretty(&s.base_twist_per_qdot, "    "),
+        ),
+    ];
+    let parts: Vec<String> = blocks.iter().map(|(t, m)| format!("{t}:\n{m}")).collect();
+    out + &parts.join("\n")
+}
+
+/// Runs `host-sim kinematics`: stdout text, or a one-line error.
+pub fn run(args: &KinematicsArgs) -> Result<String, String> {
+    let q = JointVector::from(parse_list::<JOINTS>(&args.q, "q")?);
+    let base = parse_base_pose(&args.base_pos, &args.base_quat)?;
+    let m = load_model(args.model.as_deref())?;
+    let state = m.model.evaluate(&base, &q).map_err(|e| e.to_string())?;
+    if args.json {
+        Ok(kinematics_json(&state).to_string())
+    } else {
+        Ok(kinematics_text(&state, &m.name, &q))
+    }
+}

@@ -1,0 +1,217 @@
+//! Reads a model file (`models/srs7.toml`) into the core's [`ModelParams`] and validates it.
+//!
+//! The file format is documented in `models/srs7.toml` itself. Angles are in degrees in the
+//! file and radians in the core; the DH table may be given in either convention and is
+//! converted to the modified form the core stores. Every failure is one line of text.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Matrix3, Vector3};
+use serde::Deserialize;
+use spacearm_core::kinematics::{
+    BaseInertia, DhRow, JOINTS, JointLimit, LinkInertia, Model, ModelParams, Mount, StandardDhRow,
+    modified_from_standard,
+};
+
+/// The reference model, built into the binary so that it works from any directory.
+pub const EMBEDDED_SRS7: &str = include_str!("../../models/srs7.toml");
+
+/// Where the default model is looked for, relative to the repository root.
+pub const DEFAULT_MODEL_PATH: &str = "models/srs7.toml";
+
+/// A validated model and where it came from.
+#[derive(Debug, Clone)]
+pub struct LoadedModel {
+    /// `name` from the file.
+    pub name: String,
+    /// File path, or `<embedded models/srs7.toml>`.
+    pub source: String,
+    /// The validated model in `f64`.
+    pub model: Model<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum Convention {
+    Standard,
+    Modified,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum InertiaSpec {
+    Diagonal([f64; 3]),
+    Full([[f64; 3]; 3]),
+}
+
+impl InertiaSpec {
+    fn matrix(&self) -> Matrix3<f64> {
+        match self {
+            Self::Diagonal(d) => Matrix3::from_diagonal(&Vector3::from(*d)),
+            Self::Full(rows) => rows_to_matrix(rows),
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JointSpec {
+    alpha_deg: f64,
+    a: f64,
+    d: f64,
+    #[serde(default)]
+    theta_offset_deg: f64,
+    lower_deg: f64,
+    upper_deg: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BaseSpec {
+    mass: f64,
+    #[serde(default)]
+    #[allow(dead_code)]
+    length: Option<f64>,
+    inertia: InertiaSpec,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LinkSpec {
+    mass: f64,
+    #[serde(default)]
+    #[allow(dead_code)]
+    length: Option<f64>,
+    com: [f64; 3],
+    inertia: InertiaSpec,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MountSpec {
+    position: [f64; 3],
+    rotation: [[f64; 3]; 3],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelFile {
+    name: String,
+    dh_convention: Convention,
+    tool: [f64; 3],
+    base_to_joint1: MountSpec,
+    base: BaseSpec,
+    joint: Vec<JointSpec>,
+    link: Vec<LinkSpec>,
+}
+
+fn rows_to_matrix(rows: &[[f64; 3]; 3]) -> Matrix3<f64> {
+    Matrix3::from_fn(|i, j| rows[i][j])
+}
+
+fn exactly_seven<T>(v: Vec<T>, what: &str) -> Result<[T; JOINTS], String> {
+    let n = v.len();
+    v.try_into()
+        .map_err(|_| format!("expected {JOINTS} [[{what}]] tables, found {n}"))
+}
+
+/// One-line description of a TOML error: message plus line number.
+fn toml_error(text: &str, e: &toml::de::Error) -> String {
+    let msg = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    match e.span() {
+        Some(span) => {
+            let line = text
+                .get(..span.start)
+                .map_or(1, |s| s.matches('\n').count() + 1);
+            format!("line {line}: {msg}")
+        }
+        None => msg,
+    }
+}
+
+/// Parses and validates model-file text; `source` only labels the result.
+pub fn parse_model(text: &str, source: &str) -> Result<LoadedModel, String> {
+    let file: ModelFile =
+        toml::from_str(text).map_err(|e| format!("{source}: {}", toml_error(text, &e)))?;
+    let fail = |m: String| format!("{source}: {m}");
+    let joints = exactly_seven(file.joint, "joint").map_err(fail)?;
+    let links = exactly_seven(file.link, "link").map_err(fail)?;
+    let dh = match file.dh_convention {
+        Convention::Modified => joints.each_ref().map(|j| DhRow {
+            alpha: j.alpha_deg.to_radians(),
+            a: j.a,
+            d: j.d,
+            theta_offset: j.theta_offset_deg.to_radians(),
+        }),
+        Convention::Standard => {
+            let std_rows = joints.each_ref().map(|j| StandardDhRow {
+                alpha: j.alpha_deg.to_radians(),
+                a: j.a,
+                d: j.d,
+                theta_offset: j.theta_offset_deg.to_radians(),
+            });
+            modified_from_standard(&std_rows).map_err(|e| fail(e.to_string()))?
+        }
+    };
+    let params = ModelParams {
+        dh,
+        base_to_joint1: Mount {
+            position: Vector3::from(file.base_to_joint1.position),
+            rotation: rows_to_matrix(&file.base_to_joint1.rotation),
+        },
+        base: BaseInertia {
+            mass: file.base.mass,
+            inertia: file.base.inertia.matrix(),
+        },
+        links: links.each_ref().map(|l| LinkInertia {
+            mass: l.mass,
+            com: Vector3::from(l.com),
+            inertia: l.inertia.matrix(),
+        }),
+        tool: Vector3::from(file.tool),
+        limits: joints.each_ref().map(|j| JointLimit {
+            lower: j.lower_deg.to_radians(),
+            upper: j.upper_deg.to_radians(),
+        }),
+    };
+    let model = Model::new_checked(params).map_err(|e| fail(e.to_string()))?;
+    Ok(LoadedModel {
+        name: file.name,
+        source: source.to_string(),
+        model,
+    })
+}
+
+/// Reads and validates the model file at `path`.
+pub fn load_model_file(path: &Path) -> Result<LoadedModel, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read model file {}: {e}", path.display()))?;
+    parse_model(&text, &path.display().to_string())
+}
+
+/// The default model file on disk: `models/srs7.toml` in the current directory or an
+/// ancestor of it, then next to this crate's sources. `None` if neither exists.
+pub fn find_default_model() -> Option<PathBuf> {
+    let from_cwd = std::env::current_dir().ok().and_then(|cwd| {
+        cwd.ancestors()
+            .map(|d| d.join(DEFAULT_MODEL_PATH))
+            .find(|p| p.is_file())
+    });
+    from_cwd.or_else(|| {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("..")
+            .join(DEFAULT_MODEL_PATH);
+        p.is_file().then_some(p)
+    })
+}
+
+/// Loads `path` if given, else the default model file, else the embedded copy.
+pub fn load_model(path: Option<&Path>) -> Result<LoadedModel, String> {
+    match path {
+        Some(p) => load_model_file(p),
+        None => match find_default_model() {
+            Some(p) => load_model_file(&p),
+            None => parse_model(EMBEDDED_SRS7, "<embedded models/srs7.toml>"),
+        },
+    }
+}
