@@ -1,1 +1,3 @@
 //! Independent checkers shared by the cross-crate tests.
+
+pub mod kinematics_ref;
