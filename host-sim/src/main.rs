@@ -21,6 +21,17 @@ enum Command {
     Kinematics(KinematicsArgs),
 }
 
+/// Clap's message up to its usage block, on one line.
+fn one_line(text: &str) -> String {
+    let parts: Vec<&str> = text
+        .lines()
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    parts.join(" ").trim_start_matches("error: ").to_string()
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -32,10 +43,7 @@ fn main() -> ExitCode {
         Err(e) => {
             // Usage error: one line, and the JSON error object under --json.
             let json = std::env::args().any(|a| a == "--json");
-            let text = e.to_string();
-            let line = text.lines().next().unwrap_or("invalid arguments");
-            let line = line.trim_start_matches("error: ").to_string();
-            return commands::emit(json, Err(line));
+            return commands::emit(json, Err(one_line(&e.to_string())));
         }
     };
     match &cli.command {

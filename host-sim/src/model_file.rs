@@ -215,3 +215,27 @@ pub fn load_model(path: Option<&Path>) -> Result<LoadedModel, String> {
         },
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_copy_parses_like_the_file() {
+        let embedded = parse_model(EMBEDDED_SRS7, "embedded").expect("embedded model is valid");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("..")
+            .join(DEFAULT_MODEL_PATH);
+        let file = load_model_file(&path).expect("file model is valid");
+        assert_eq!(embedded.model.params(), file.model.params());
+        assert_eq!(embedded.name, "srs7");
+    }
+
+    #[test]
+    fn errors_are_one_line() {
+        for text in ["name = 1", "", "name = \"x\"\ndh_convention = \"other\""] {
+            let e = parse_model(text, "t").expect_err("invalid");
+            assert_eq!(e.lines().count(), 1, "{e:?}");
+        }
+    }
+}
