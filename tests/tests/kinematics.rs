@@ -505,17 +505,23 @@ fn damped_least_squares_is_exact_when_regular_and_bounded_when_singular() {
     let rule = DampingRule::new(0.05, 0.2).expect("valid rule");
     let mut rng = Rng::new(19);
     let mut undamped = 0;
+    let (mut w_min, mut w_max) = (f64::INFINITY, 0.0_f64);
     for _ in 0..20 {
         let s = m
             .evaluate(&rng.base_pose(), &rng.regular_joints())
             .expect("evaluates");
         let xdot = Vector6::from_fn(|_, _| rng.uniform(-0.1, 0.1));
         let sol = damped_least_squares(&s.jstar, &xdot, &rule).expect("solves");
+        w_min = w_min.min(sol.manipulability);
+        w_max = w_max.max(sol.manipulability);
         if sol.lambda_squared == 0.0 {
             undamped += 1;
             assert!((s.jstar * sol.qdot - xdot).norm() < 1e-9);
         }
     }
+    println!(
+        "J* manipulability over 20 regular states: {w_min:.4} .. {w_max:.4}, {undamped} undamped"
+    );
     assert!(
         undamped > 0,
         "no regular state was undamped: w0 is too high"
