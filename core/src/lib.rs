@@ -19,6 +19,11 @@
 //! 6. [`optimum`]: the exact grid optimum by dynamic programming over the planes.
 //! 7. [`path`]: grid paths, their exact lengths and the stable hash printed by every tool.
 //!
+//! Beside the planner, [`kinematics`] models the free-floating S-R-S arm: forward
+//! kinematics, the fixed-base Jacobian, the momentum matrices and the Generalized Jacobian
+//! J* of the paper's eq. (1), generic over `f32`/`f64`. [`reference`] holds the paper scene
+//! and the capacity presets.
+//!
 //! The caller owns all storage (`const fn new()` everywhere, so state can live in a
 //! `static`), and every fallible operation returns a small `Copy` error enum.
 #![no_std]
@@ -28,6 +33,7 @@ pub mod colony;
 pub mod frame;
 pub mod geometry;
 pub mod grid;
+pub mod kinematics;
 pub mod optimum;
 pub mod path;
 pub mod reference;

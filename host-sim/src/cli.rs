@@ -1,7 +1,8 @@
 //! Argument parsing and dispatch: nothing here does the work.
 
 use crate::commands;
-use crate::output::{Mode, finish};
+use crate::error::CliError;
+use crate::output::{Mode, fail, finish};
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -27,6 +28,14 @@ pub enum Command {
         after_help = "Examples:\n  host-sim bench scenes/paper.toml --runs 100\n  host-sim bench scenes/paper.toml --runs 20 --kernel f32 --json"
     )]
     Bench(commands::bench::BenchArgs),
+    /// Print the robot model (modified DH, SI units; SPEC §7).
+    #[command(after_help = "Examples:\n  host-sim model\n  host-sim model --json")]
+    Model(commands::model::ModelArgs),
+    /// Kinematics at one state: r_e, R_e, Jm, Jb, Hb, Hbm, J*, base twist per joint rate.
+    #[command(
+        after_help = "Examples:\n  host-sim kinematics --q 0.1,0.2,0.3,0.4,0.5,0.6,0.7\n  host-sim kinematics --q 0,0.5,0,1,0,0.5,0 --base-quat 1,0,0,0 --json"
+    )]
+    Kinematics(commands::kinematics::KinematicsArgs),
     /// Check determinism on every scene and compare with the golden hashes.
     #[command(
         after_help = "Examples:\n  host-sim verify\n  host-sim verify --bless   # rewrite tests/golden from the code's own output"
@@ -36,12 +45,38 @@ pub enum Command {
 
 /// Parses the command line, runs the command, prints, and returns the exit code.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            // A usage error: one line (exit 2), and the JSON error object under --json.
+            let json = std::env::args().any(|a| a == "--json");
+            let mode = Mode { json, quiet: false };
+            return fail(mode, &CliError::input(one_line(&e.to_string())));
+        }
+    };
     match &cli.command {
         Command::Plan(a) => finish(a.mode(), commands::plan::run(a)),
         Command::Bench(a) => finish(a.mode(), commands::bench::run(a)),
         Command::Verify(a) => finish(a.mode(), commands::verify::run(a)),
+        Command::Model(a) => commands::emit(a.json, commands::model::run(a)),
+        Command::Kinematics(a) => commands::emit(a.json, commands::kinematics::run(a)),
     }
+}
+
+/// Clap's message up to its usage block, on one line.
+fn one_line(text: &str) -> String {
+    let parts: Vec<&str> = text
+        .lines()
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    parts.join(" ").trim_start_matches("error: ").to_string()
 }
 
 /// Flags every command shares.

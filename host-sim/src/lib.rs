@@ -2,12 +2,14 @@
 //!
 //! The host simulator of spacearm: a thin command line over library code (ripgrep-style).
 //! [`cli`] parses arguments and dispatches; each command in [`commands`] does its work
-//! through [`planner`] (grids and runs) and [`scene_file`] (TOML scenes), and reports
-//! through [`output`]. The JSON printed with `--json` is an interface (SPEC §7).
+//! through [`planner`] (grids and runs), [`scene_file`] (TOML scenes) and [`model_file`]
+//! (the robot model), and reports through [`output`]. The JSON printed with `--json` is an
+//! interface (SPEC §7).
 
 pub mod cli;
 pub mod commands;
 pub mod error;
+pub mod model_file;
 pub mod output;
 pub mod planner;
 pub mod scene_file;

@@ -16,23 +16,36 @@ pub struct Mode {
 
 /// Prints a command's result and turns it into the process exit code.
 pub fn finish(mode: Mode, result: Result<Report, CliError>) -> ExitCode {
-    match result {
-        Ok(r) => {
+    finish_text(
+        mode,
+        result.map(|r| {
             if mode.json {
-                println!("{}", r.json);
+                r.json.to_string()
             } else {
-                print!("{}", r.text);
+                r.text.trim_end().to_string()
             }
+        }),
+    )
+}
+
+/// Prints finished output (a line break is added), or the one-line error.
+pub fn finish_text(mode: Mode, result: Result<String, CliError>) -> ExitCode {
+    match result {
+        Ok(out) => {
+            println!("{out}");
             ExitCode::SUCCESS
         }
-        Err(e) => {
-            eprintln!("host-sim: {}", e.message);
-            if mode.json {
-                println!("{}", serde_json::json!({ "error": e.message }));
-            }
-            ExitCode::from(e.code)
-        }
+        Err(e) => fail(mode, &e),
     }
+}
+
+/// Reports an error: one line on stderr, and `{"error": ...}` on stdout under `--json`.
+pub fn fail(mode: Mode, e: &CliError) -> ExitCode {
+    eprintln!("host-sim: {}", e.message);
+    if mode.json {
+        println!("{}", serde_json::json!({ "error": e.message }));
+    }
+    ExitCode::from(e.code)
 }
 
 /// A command's result in both forms.

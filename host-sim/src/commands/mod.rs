@@ -1,8 +1,13 @@
-//! One module per subcommand: its arguments and its work.
+//! One module per subcommand: its arguments and its work. Commands return a
+//! [`crate::output::Report`] (or, for the kinematics commands, their finished text).
 
 pub mod bench;
+pub mod kinematics;
+pub mod model;
 pub mod plan;
 pub mod verify;
+
+use std::process::ExitCode;
 
 use crate::planner::{HeuristicChoice, KernelChoice};
 use spacearm_core::colony::Preset;
@@ -47,4 +52,49 @@ impl ColonyFlags {
             file.improved = spacearm_core::colony::ColonyConfig::improved(file.preset);
         }
     }
+}
+
+use nalgebra::SMatrix;
+
+/// Prints a command's result and turns it into the exit code of SPEC section 7: output on
+/// stdout and 0, or a one-line reason on stderr (plus `{"error": ...}` on stdout under
+/// `--json`) and 2.
+pub fn emit(json: bool, result: Result<String, String>) -> ExitCode {
+    let mode = crate::output::Mode { json, quiet: false };
+    crate::output::finish_text(mode, result.map_err(crate::error::CliError::input))
+}
+
+/// A matrix as a list of rows, the JSON form of SPEC section 7.
+pub fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
+    m.row_iter().map(|r| r.iter().copied().collect()).collect()
+}
+
+/// A matrix as aligned text, one row per line, each line indented by `indent`.
+pub fn pretty<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>, indent: &str) -> String {
+    m.row_iter()
+        .map(|r| {
+            // `+ 0.0` prints -0.0 as 0.
+            let cells: Vec<String> = r.iter().map(|x| format!("{:>11.6}", x + 0.0)).collect();
+            format!("{indent}{}", cells.join(" "))
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Parses `N` comma-separated finite numbers given to option `--name`.
+pub fn parse_list<const N: usize>(text: &str, name: &str) -> Result<[f64; N], String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|s| {
+            let s = s.trim();
+            s.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("--{name}: '{s}' is not a finite number"))
+        })
+        .collect::<Result<_, _>>()?;
+    let n = values.len();
+    values
+        .try_into()
+        .map_err(|_| format!("--{name} needs {N} comma-separated values, got {n}"))
 }
