@@ -288,11 +288,12 @@ fn check_numbers(p: &SceneParams) -> Result<(), SceneError> {
     if p.bounds_min
         .iter()
         .zip(&p.bounds_max)
-        .any(|(a, b)| !(a < b))
+        .any(|(a, b)| a >= b)
     {
         return Err(InvertedBounds);
     }
-    if p.spacing.iter().any(|h| !(*h > 0.0)) {
+    // Finite was checked above, so `<=` also catches nothing-but-zero and negatives.
+    if p.spacing.iter().any(|h| *h <= 0.0) {
         return Err(BadSpacing);
     }
     if p.window.contains(&0) {

@@ -3,9 +3,9 @@
 
 use crate::error::CliError;
 use crate::scene_file::SceneFile;
-use spacearm_core::colony::{Algorithm, ColonyConfig, Kernel};
+use spacearm_core::colony::{Algorithm, ColonyConfig, Fixed, Float, Kernel};
 use spacearm_core::grid::{GridStats, Heuristic};
-use spacearm_core::reference::{HostColony, HostFloatColony, HostGrid, HostOptimum, HostPath};
+use spacearm_core::reference::{HostGrid, HostOptimum, HostPath};
 use spacearm_core::scene::SceneField;
 use std::time::Instant;
 
@@ -170,8 +170,8 @@ pub fn run(p: &Prepared, req: &Request) -> Result<Outcome, CliError> {
                 .map_err(|e| CliError::input(format!("{}: {e}", p.file.path.display())))?;
             (path, 0, Vec::new())
         }
-        (m, KernelChoice::Fixed) => colony_run(p, Box::new(HostColony::new()), m, req)?,
-        (m, KernelChoice::F32) => colony_run(p, Box::new(HostFloatColony::new()), m, req)?,
+        (m, KernelChoice::Fixed) => colony_run::<Fixed>(p, m, req)?,
+        (m, KernelChoice::F32) => colony_run::<Float>(p, m, req)?,
     };
     let millis = t.elapsed().as_secs_f64() * 1e3;
     Ok(Outcome {
@@ -202,10 +202,11 @@ type HostColonyOf<K> = spacearm_core::colony::Colony<
 
 fn colony_run<K: Kernel>(
     p: &Prepared,
-    mut colony: Box<HostColonyOf<K>>,
     method: Method,
     req: &Request,
 ) -> Result<(HostPath, u32, Vec<f64>), CliError> {
+    // About 0.3 MB: on the heap, not on a rayon worker's stack.
+    let mut colony = Box::new(HostColonyOf::<K>::new());
     let mut config = req.config;
     config.algorithm = match method {
         Method::Classic => Algorithm::Classic,

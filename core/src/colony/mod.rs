@@ -291,7 +291,8 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// Records ant `a`'s path when it beats the best so far (strictly shorter).
     fn offer_best<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>, a: usize) {
         let Some(&len) = self.lens.get(a) else { return };
-        if self.has_best && !(len < self.best_len) {
+        let shorter = len.partial_cmp(&self.best_len) == Some(core::cmp::Ordering::Less);
+        if self.has_best && !shorter {
             return;
         }
         let (Some(src), Some(dst)) = (self.paths.get(a), self.best_moves.get_mut(..self.moves))

@@ -168,7 +168,7 @@ fn roulette<K: Kernel, R: Rng>(
         n += 1;
     }
     let first = mask.trailing_zeros() as usize;
-    if !(sum > K::WEIGHT_ZERO) {
+    if sum.partial_cmp(&K::WEIGHT_ZERO) != Some(core::cmp::Ordering::Greater) {
         return first;
     }
     let r = K::draw(sum, rng);

@@ -124,7 +124,7 @@ fn triple_plane(v: &[Vec3], idx: [usize; 3]) -> Option<Plane> {
     let n = (b - a).cross(&(c - a));
     let len = n.norm();
     let scale = (b - a).norm() * (c - a).norm();
-    if !(len > 1e-12 * scale) {
+    if len <= 1e-12 * scale {
         return None; // collinear triple
     }
     let normal = n / len;
