@@ -1,0 +1,7 @@
+/* QEMU lm3s6965evb (TI Stellaris LM3S6965, Cortex-M3, no FPU):
+ * 256 KiB flash at 0x0, 64 KiB SRAM at 0x2000_0000. */
+MEMORY
+{
+  FLASH : ORIGIN = 0x00000000, LENGTH = 256K
+  RAM   : ORIGIN = 0x20000000, LENGTH = 64K
+}

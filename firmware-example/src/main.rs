@@ -1,0 +1,602 @@
+//! Firmware image for QEMU's Cortex-M4F (`mps2-an386`) and Cortex-M3
+//! (`lm3s6965evb`): plans through the application layer, prints `PLAN` lines
+//! and memory figures over semihosting, and exits with 0 on success and
+//! non-zero on any failure (error, panic, HardFault, unexpected exception).
+//!
+//! On the host this is a stub so that `cargo build --workspace` works.
+#![cfg_attr(target_os = "none", no_std, no_main)]
+
+#[cfg(not(target_os = "none"))]
+fn main() {
+    println!(
+        "firmware-example runs on Cortex-M under QEMU: `cargo fw-m4` or `cargo fw-m3`. \
+         Its application layer is tested on the host with `cargo test -p firmware-example`."
+    );
+}
+
+#[cfg(target_os = "none")]
+mod target {
+    use core::convert::Infallible;
+    use core::fmt;
+    use core::sync::atomic::{AtomicU32, Ordering};
+
+    use cortex_m_rt::{ExceptionFrame, entry, exception};
+    use cortex_m_semihosting::{debug, hprintln};
+    use embedded_hal::digital::{ErrorType, OutputPin};
+    use firmware_example::app::{AppBuffers, AppError, Controller};
+    use firmware_example::link::MemLink;
+    use firmware_example::planner::{StepPlanner, paper_scene};
+    use firmware_example::wire::{
+        Algorithm, CommandRef, EncodeError, EncodeScratch, FrameReceiver, MAX_WIRE, PlanRequest,
+        PlanState, Preset, Reply, RxEvent, SceneMsg, WaypointsMsg, decode_reply, encode_command,
+    };
+    use static_cell::ConstStaticCell;
+
+    // ------------------------------------------------------------ the planner
+    //
+    // SWAP POINT: the real planner plugs in here. Its type needs a
+    // `const fn new()` whose value is all zero bytes (so the ~45 KB state
+    // lands in .bss, costing no flash) and an `impl StepPlanner`.
+
+    /// The planner this image runs.
+    type Planner = firmware_example::planner::DummyPlanner;
+    /// Printed as `NOTE planner=...` so placeholder output is never mistaken
+    /// for real results.
+    const PLANNER_NAME: &str = "dummy";
+    /// The planner's whole state, placed by the linker, never on the stack.
+    static PLANNER: ConstStaticCell<Planner> = ConstStaticCell::new(Planner::new());
+
+    // ------------------------------------------------------------ the rest
+
+    /// Control period. Under QEMU the time is not meaningful; on a board this
+    /// is the rate the loop keeps while planning advances one slice per period.
+    const PERIOD_NS: u32 = 1_000_000;
+    /// Fixed seeds planned through the control loop.
+    const SEEDS: [u64; 3] = [1, 2, 3];
+    /// Periods allowed for one plan before the image fails (bounded loop).
+    const MAX_PERIODS: u32 = 100_000;
+    /// Slices allowed in the measured run.
+    const MAX_STEPS: u32 = 10_000_000;
+
+    /// Budgets from issue 4, checked by the image itself.
+    const PLANNER_RAM_BUDGET: usize = 48 * 1024;
+    const STACK_BUDGET: usize = 8 * 1024;
+    const FLASH_BUDGET: usize = 128 * 1024;
+
+    #[cfg(board_mps2_an386)]
+    const BOARD: &str = "mps2-an386 cpu=cortex-m4f";
+    /// AN386's system clock (SysTick runs from it).
+    #[cfg(board_mps2_an386)]
+    const CORE_HZ: u32 = 25_000_000;
+    #[cfg(board_lm3s6965)]
+    const BOARD: &str = "lm3s6965evb cpu=cortex-m3";
+    /// LM3S6965 default clock (PLL off, 12 MHz crystal... close enough for
+    /// QEMU, where the period only needs to exist).
+    #[cfg(board_lm3s6965)]
+    const CORE_HZ: u32 = 12_000_000;
+
+    /// Link: ground->fw holds one scene frame, fw->ground a waypoints+status pair.
+    type Link = MemLink<1024, 2048>;
+    static LINK: ConstStaticCell<Link> = ConstStaticCell::new(Link::new());
+    static APP_BUFS: ConstStaticCell<AppBuffers> = ConstStaticCell::new(AppBuffers::new());
+    static GROUND: ConstStaticCell<Ground> = ConstStaticCell::new(Ground::new());
+
+    // ------------------------------------------------- instruction markers
+    //
+    // The QEMU plugin (tools/qemu-insn-plugin) counts guest instructions
+    // executed between a call of `spacearm_mark_begin` and the next call of
+    // `spacearm_mark_end`, finding them by symbol name. The bodies differ (the
+    // value stored) so LLVM cannot merge the two into one address.
+
+    static MARK: AtomicU32 = AtomicU32::new(0);
+
+    /// Start of a measured region.
+    // `no_mangle` is unsafe in edition 2024 (symbol clashes); the name is
+    // project-prefixed and unique, and the plugin script looks it up.
+    #[allow(unsafe_code)]
+    #[unsafe(no_mangle)]
+    #[inline(never)]
+    pub extern "C" fn spacearm_mark_begin() {
+        MARK.store(1, Ordering::SeqCst);
+    }
+
+    /// End of a measured region.
+    #[allow(unsafe_code)] // as for `spacearm_mark_begin`
+    #[unsafe(no_mangle)]
+    #[inline(never)]
+    pub extern "C" fn spacearm_mark_end() {
+        MARK.store(2, Ordering::SeqCst);
+    }
+
+    // ------------------------------------------------------- failure paths
+
+    #[panic_handler]
+    fn panic(info: &core::panic::PanicInfo) -> ! {
+        hprintln!("PANIC {}", info);
+        debug::exit(debug::EXIT_FAILURE);
+        halt()
+    }
+
+    // cortex-m-rt requires the HardFault handler to be an `unsafe fn`.
+    #[allow(unsafe_code)]
+    #[exception]
+    unsafe fn HardFault(ef: &ExceptionFrame) -> ! {
+        hprintln!("HARDFAULT pc={:#010x} lr={:#010x}", ef.pc(), ef.lr());
+        debug::exit(debug::EXIT_FAILURE);
+        halt()
+    }
+
+    // cortex-m-rt requires the default handler to be an `unsafe fn`.
+    #[allow(unsafe_code)]
+    #[exception]
+    unsafe fn DefaultHandler(irqn: i16) {
+        hprintln!("UNEXPECTED EXCEPTION irqn={}", irqn);
+        debug::exit(debug::EXIT_FAILURE);
+        halt()
+    }
+
+    /// After a semihosting exit QEMU has stopped; on hardware without a
+    /// debugger, park the core.
+    fn halt() -> ! {
+        loop {
+            cortex_m::asm::wfi();
+        }
+    }
+
+    // ---------------------------------------------------------- HAL parts
+
+    /// Busy indicator. The QEMU boards have no LED worth driving, so this
+    /// pin records what a scope would see: the number of high pulses.
+    #[derive(Default)]
+    struct CountingPin {
+        high: bool,
+        pulses: u32,
+    }
+
+    impl ErrorType for CountingPin {
+        type Error = Infallible;
+    }
+
+    impl OutputPin for CountingPin {
+        fn set_high(&mut self) -> Result<(), Infallible> {
+            if !self.high {
+                self.pulses += 1;
+            }
+            self.high = true;
+            Ok(())
+        }
+        fn set_low(&mut self) -> Result<(), Infallible> {
+            self.high = false;
+            Ok(())
+        }
+    }
+
+    // ------------------------------------------------------- ground side
+
+    /// The loopback "ground station": encodes commands into the link and
+    /// decodes the replies, exactly as a real ground segment would.
+    struct Ground {
+        rx: FrameReceiver,
+        scratch: EncodeScratch,
+        tx: [u8; MAX_WIRE + 1],
+        /// The scene the ground uploads.
+        scene: SceneMsg,
+        /// Decode slot for waypoint replies.
+        slot: WaypointsMsg,
+        /// Seed, length and hash of the first plan (for the determinism check).
+        first: Option<(u64, f32, u64)>,
+        bad_replies: u32,
+    }
+
+    impl Ground {
+        const fn new() -> Self {
+            Self {
+                rx: FrameReceiver::new(),
+                scratch: EncodeScratch::new(),
+                tx: [0; MAX_WIRE + 1],
+                scene: SceneMsg::empty(),
+                slot: WaypointsMsg::new(),
+                first: None,
+                bad_replies: 0,
+            }
+        }
+
+        fn send(&mut self, link: &mut Link, cmd: &CommandRef<'_>) -> Result<(), FwError> {
+            let n =
+                encode_command(cmd, &mut self.scratch, &mut self.tx).map_err(FwError::Encode)?;
+            Self::inject(link, &self.tx[..n])
+        }
+
+        fn upload_scene(&mut self, link: &mut Link) -> Result<(), FwError> {
+            let cmd = CommandRef::SceneUpload(&self.scene);
+            let n =
+                encode_command(&cmd, &mut self.scratch, &mut self.tx).map_err(FwError::Encode)?;
+            Self::inject(link, &self.tx[..n])
+        }
+
+        fn inject(link: &mut Link, frame: &[u8]) -> Result<(), FwError> {
+            if link.inject(frame) != frame.len() {
+                return Err(FwError::LinkFull);
+            }
+            Ok(())
+        }
+
+        /// Decodes every reply waiting in the link; returns whether a
+        /// waypoints reply arrived (it is in `self.slot`) and the last status
+        /// state seen.
+        fn drain(&mut self, link: &mut Link) -> (bool, Option<PlanState>) {
+            let mut got = false;
+            let mut state = None;
+            while let Some(b) = link.take() {
+                match self.rx.push(b) {
+                    RxEvent::Pending => {}
+                    RxEvent::Error(_) => self.bad_replies += 1,
+                    RxEvent::Frame(n) => match decode_reply(self.rx.body(n), &mut self.slot) {
+                        Ok(Reply::Waypoints) => got = true,
+                        Ok(Reply::Status(s)) => state = Some(s.state),
+                        Err(_) => self.bad_replies += 1,
+                    },
+                }
+            }
+            (got, state)
+        }
+    }
+
+    // ------------------------------------------------------------ errors
+
+    #[derive(Debug)]
+    // The calibration build replaces the measured run, which owns some variants.
+    #[cfg_attr(feature = "insn-calibrate", allow(dead_code))]
+    enum FwError {
+        NoPeripherals,
+        App(AppError),
+        Encode(EncodeError),
+        LinkFull,
+        BadReplies(u32),
+        SceneRejected,
+        Timeout(u64),
+        PlanFailed(u64),
+        Planner(<Planner as StepPlanner>::Error),
+        StepLimit,
+        Nondeterministic,
+        Budget(&'static str, usize, usize),
+    }
+
+    impl fmt::Display for FwError {
+        fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            match self {
+                FwError::NoPeripherals => f.write_str("core peripherals already taken"),
+                FwError::App(e) => write!(f, "control loop: {e}"),
+                FwError::Encode(e) => write!(f, "encode: {e}"),
+                FwError::LinkFull => f.write_str("link queue full"),
+                FwError::BadReplies(n) => write!(f, "{n} undecodable replies"),
+                FwError::SceneRejected => f.write_str("scene upload rejected"),
+                FwError::Timeout(s) => {
+                    write!(f, "seed {s}: no result within {MAX_PERIODS} periods")
+                }
+                FwError::PlanFailed(s) => write!(f, "seed {s}: planner failed"),
+                FwError::Planner(e) => write!(f, "planner: {e}"),
+                FwError::StepLimit => write!(f, "measured run exceeded {MAX_STEPS} slices"),
+                FwError::Nondeterministic => {
+                    f.write_str("measured run differs from the control-loop run")
+                }
+                FwError::Budget(what, got, max) => {
+                    write!(f, "{what} = {got} bytes exceeds budget {max}")
+                }
+            }
+        }
+    }
+
+    // ------------------------------------------------------------- memory
+
+    /// Addresses from cortex-m-rt's `link.x`.
+    mod linker {
+        // Linker-defined symbols: only their addresses are used, never their
+        // contents; `unsafe extern` is the only way to name them.
+        #[allow(unsafe_code)]
+        unsafe extern "C" {
+            static __stext: u8;
+            static __etext: u8;
+            static __srodata: u8;
+            static __erodata: u8;
+            static __sdata: u8;
+            static __edata: u8;
+            static __sidata: u8;
+            static __sbss: u8;
+            static __ebss: u8;
+            static __euninit: u8;
+            static _stack_start: u8;
+            static _stack_end: u8;
+        }
+
+        /// Section bounds, as addresses.
+        pub struct Layout {
+            pub text: (usize, usize),
+            pub rodata: (usize, usize),
+            pub data: (usize, usize),
+            pub data_load: usize,
+            pub bss: (usize, usize),
+            pub uninit_end: usize,
+            pub stack: (usize, usize),
+        }
+
+        pub fn layout() -> Layout {
+            Layout {
+                text: (&raw const __stext as usize, &raw const __etext as usize),
+                rodata: (&raw const __srodata as usize, &raw const __erodata as usize),
+                data: (&raw const __sdata as usize, &raw const __edata as usize),
+                data_load: &raw const __sidata as usize,
+                bss: (&raw const __sbss as usize, &raw const __ebss as usize),
+                uninit_end: &raw const __euninit as usize,
+                stack: (
+                    &raw const _stack_end as usize,
+                    &raw const _stack_start as usize,
+                ),
+            }
+        }
+
+        /// Deepest stack use since reset: cortex-m-rt's `paint-stack` filled
+        /// `_stack_end.._stack_start` with `STACK_PAINT_VALUE`; scan up from
+        /// the bottom to the first word that is no longer paint.
+        pub fn stack_high_water(bottom: usize, top: usize) -> usize {
+            let mut addr = bottom;
+            // Bounded by the stack region's size.
+            while addr < top {
+                // Volatile read of our own RAM within the linker-given stack
+                // region, word aligned (link.x asserts 4/8-byte alignment).
+                #[allow(unsafe_code)]
+                let word = unsafe { core::ptr::read_volatile(addr as *const u32) };
+                if word != cortex_m_rt::STACK_PAINT_VALUE {
+                    break;
+                }
+                addr += 4;
+            }
+            top - addr
+        }
+    }
+
+    // -------------------------------------------------------------- main
+
+    #[entry]
+    fn main() -> ! {
+        let code = match run() {
+            Ok(()) => debug::EXIT_SUCCESS,
+            Err(e) => {
+                hprintln!("FAIL {}", e);
+                debug::EXIT_FAILURE
+            }
+        };
+        debug::exit(code);
+        halt()
+    }
+
+    fn run() -> Result<(), FwError> {
+        hprintln!(
+            "BOOT spacearm firmware-example {} board={}",
+            env!("CARGO_PKG_VERSION"),
+            BOARD
+        );
+        hprintln!(
+            "NOTE planner={} (placeholder until spacearm-core's step-wise planner is wired; lengths/hashes are not host-comparable)",
+            PLANNER_NAME
+        );
+        selftests();
+
+        let cp = cortex_m::Peripherals::take().ok_or(FwError::NoPeripherals)?;
+        let delay = cortex_m::delay::Delay::new(cp.SYST, CORE_HZ);
+        let mut ctl = Controller::new(
+            PLANNER.take(),
+            APP_BUFS.take(),
+            CountingPin::default(),
+            delay,
+            LINK.take(),
+            PERIOD_NS,
+        );
+        let ground = GROUND.take();
+        ground.scene = paper_scene();
+
+        // Upload the scene through the link and let the loop take it in.
+        ground.upload_scene(ctl.link_mut())?;
+        for _ in 0..8 {
+            ctl.run_period().map_err(FwError::App)?;
+            if ctl.link_mut().rx_pending() == 0 {
+                break;
+            }
+        }
+        let _ = ground.drain(ctl.link_mut());
+        if ctl.state() != PlanState::SceneLoaded {
+            return Err(FwError::SceneRejected);
+        }
+
+        let mut periods_total = 0u32;
+        for seed in SEEDS {
+            let req = PlanRequest {
+                seed,
+                algorithm: Algorithm::Improved,
+                preset: Preset::Paper,
+            };
+            ground.send(ctl.link_mut(), &CommandRef::StartPlan(req))?;
+            let mut got = false;
+            let mut done = false;
+            for _ in 0..MAX_PERIODS {
+                ctl.run_period().map_err(FwError::App)?;
+                periods_total += 1;
+                let (w, state) = ground.drain(ctl.link_mut());
+                got |= w;
+                match state {
+                    Some(PlanState::Done) => {
+                        done = true;
+                        break;
+                    }
+                    Some(PlanState::Failed) => return Err(FwError::PlanFailed(seed)),
+                    _ => {}
+                }
+            }
+            let w = &ground.slot;
+            if !(done && got && w.seed == seed) {
+                return Err(FwError::Timeout(seed));
+            }
+            hprintln!(
+                "PLAN scene={} seed={} length={} hash={:016x}",
+                ground.scene.name,
+                w.seed,
+                w.length,
+                w.hash
+            );
+            if ground.first.is_none() {
+                ground.first = Some((w.seed, w.length, w.hash));
+            }
+        }
+        let stats = *ctl.stats();
+        if ground.bad_replies != 0 {
+            return Err(FwError::BadReplies(ground.bad_replies));
+        }
+
+        measured_run(ctl.planner_mut(), &ground.scene, ground.first)?;
+
+        let (pin, _delay, _link) = ctl.release();
+        hprintln!(
+            "LOOP periods={} busy_pulses={} frames_ok={} frames_rejected={} commands_rejected={} link_errors={}",
+            periods_total,
+            pin.pulses,
+            stats.frames_ok,
+            stats.frames_rejected(),
+            stats.commands_rejected,
+            stats.link_errors
+        );
+        memory_report()
+    }
+
+    /// One full run of the planner alone between the instruction-count
+    /// markers, outside the control loop (no link, no delay), checked
+    /// bit-for-bit against the control-loop run of the same seed.
+    #[cfg(not(feature = "insn-calibrate"))]
+    fn measured_run(
+        planner: &mut Planner,
+        scene: &SceneMsg,
+        reference: Option<(u64, f32, u64)>,
+    ) -> Result<(), FwError> {
+        let req = PlanRequest {
+            seed: SEEDS[0],
+            algorithm: Algorithm::Improved,
+            preset: Preset::Paper,
+        };
+        let mut steps = 0u32;
+        spacearm_mark_begin();
+        planner.load_scene(scene).map_err(FwError::Planner)?;
+        planner.start(&req).map_err(FwError::Planner)?;
+        loop {
+            steps += 1;
+            if planner.step().map_err(FwError::Planner)? {
+                break;
+            }
+            if steps >= MAX_STEPS {
+                return Err(FwError::StepLimit);
+            }
+        }
+        spacearm_mark_end();
+        let hash = planner.hash();
+        hprintln!(
+            "MEASURED seed={} slices={} hash={:016x} (between spacearm_mark_begin/end)",
+            req.seed,
+            steps,
+            hash.unwrap_or(0)
+        );
+        let mut path = heapless::Vec::new();
+        let length = planner.best(&mut path);
+        match reference {
+            Some((seed, l, h))
+                if seed == req.seed
+                    && Some(h) == hash
+                    && length.map(f32::to_bits) == Some(l.to_bits()) =>
+            {
+                Ok(())
+            }
+            _ => Err(FwError::Nondeterministic),
+        }
+    }
+
+    /// Calibration workload for the instruction-count plugin: loops of N, 2N
+    /// and 4N iterations, each between its own pair of markers, so the counts
+    /// must scale linearly.
+    #[cfg(feature = "insn-calibrate")]
+    fn measured_run(
+        _planner: &mut Planner,
+        _scene: &SceneMsg,
+        _reference: Option<(u64, f32, u64)>,
+    ) -> Result<(), FwError> {
+        #[inline(never)]
+        fn workload(n: u32) -> u32 {
+            let mut acc = 0u32;
+            for i in 0..core::hint::black_box(n) {
+                acc = acc.wrapping_mul(31).wrapping_add(core::hint::black_box(i));
+            }
+            acc
+        }
+        for (segment, n) in [1000u32, 2000, 4000].into_iter().enumerate() {
+            spacearm_mark_begin();
+            let acc = workload(n);
+            spacearm_mark_end();
+            hprintln!("CALIBRATE segment={} iters={} acc={}", segment, n, acc);
+        }
+        Ok(())
+    }
+
+    fn memory_report() -> Result<(), FwError> {
+        let l = linker::layout();
+        let len = |r: (usize, usize)| r.1 - r.0;
+        // Flash: vector table + .text + .rodata + the .data load image.
+        let flash_used = l.data_load + len(l.data);
+        let planner_ram = core::mem::size_of::<ConstStaticCell<Planner>>();
+        let stack_hwm = linker::stack_high_water(l.stack.0, l.stack.1);
+        hprintln!(
+            "MEM text={} rodata={} data={} bss={} flash_used={} ram_static={} planner_state={}",
+            len(l.text),
+            len(l.rodata),
+            len(l.data),
+            len(l.bss),
+            flash_used,
+            l.uninit_end - l.data.0,
+            planner_ram
+        );
+        hprintln!(
+            "STACK high_water={} region={} budget={}",
+            stack_hwm,
+            len(l.stack),
+            STACK_BUDGET
+        );
+        if planner_ram > PLANNER_RAM_BUDGET {
+            return Err(FwError::Budget(
+                "planner_state",
+                planner_ram,
+                PLANNER_RAM_BUDGET,
+            ));
+        }
+        if stack_hwm > STACK_BUDGET {
+            return Err(FwError::Budget("stack high water", stack_hwm, STACK_BUDGET));
+        }
+        if flash_used > FLASH_BUDGET {
+            return Err(FwError::Budget("flash_used", flash_used, FLASH_BUDGET));
+        }
+        hprintln!("DONE ok");
+        Ok(())
+    }
+
+    /// Deliberate failures, compiled in only with a `selftest-*` feature, to
+    /// prove each failure path gives a non-zero QEMU exit status.
+    fn selftests() {
+        if cfg!(feature = "selftest-panic") {
+            panic!("selftest-panic: deliberate panic");
+        }
+        if cfg!(feature = "selftest-hardfault") {
+            hprintln!("SELFTEST hardfault: executing UDF");
+            // UsageFault is disabled at reset, so UDF escalates to HardFault.
+            cortex_m::asm::udf();
+        }
+        if cfg!(feature = "selftest-default-handler") {
+            hprintln!("SELFTEST default-handler: pending PendSV without a handler");
+            cortex_m::peripheral::SCB::set_pendsv();
+            cortex_m::asm::isb();
+        }
+    }
+}

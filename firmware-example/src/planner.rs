@@ -1,0 +1,264 @@
+//! The interface the control loop drives, and a placeholder implementation.
+//!
+//! The control loop must keep its period, so it never calls "plan"; it calls
+//! [`StepPlanner::step`] once per period and each call does a bounded slice of
+//! work. The real planner (`spacearm-core`'s step-wise API) is wired in behind
+//! this trait; until then [`DummyPlanner`] stands in.
+
+use core::fmt;
+
+use heapless::Vec;
+
+use crate::wire::{MAX_WAYPOINTS, MainAxis, ObstacleMsg, PlanRequest, SceneMsg};
+
+/// What the control loop needs from a planner: bounded work per call.
+///
+/// Contract every implementation must keep, because the application layer
+/// relies on it to guarantee that bad input never corrupts planning:
+/// a method that returns `Err` leaves the planner exactly as it was.
+pub trait StepPlanner {
+    /// Why a call was refused. Small and `Copy` so it can be stored and reported.
+    type Error: fmt::Debug + fmt::Display + Copy;
+    /// Load a scene (already decoded from a frame); stops any running plan.
+    fn load_scene(&mut self, scene: &SceneMsg) -> Result<(), Self::Error>;
+    /// Start a plan on the loaded scene; discards any previous result.
+    fn start(&mut self, request: &PlanRequest) -> Result<(), Self::Error>;
+    /// Advance planning by one bounded slice; returns `true` when finished.
+    fn step(&mut self) -> Result<bool, Self::Error>;
+    /// Best-so-far waypoints (world coordinates, start first) and length, if any.
+    fn best(&self, out: &mut Vec<[f32; 3], MAX_WAYPOINTS>) -> Option<f32>;
+    /// Stable digest of the finished plan (SPEC section 5), if finished.
+    fn hash(&self) -> Option<u64>;
+}
+
+/// Why the [`DummyPlanner`] refused a call.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DummyError {
+    /// `start` or `step` before any scene was loaded.
+    NoScene,
+    /// `step` without a running plan.
+    NotRunning,
+    /// The scene needs more planes than [`MAX_WAYPOINTS`] - 1, or none.
+    BadPlaneCount,
+}
+
+impl fmt::Display for DummyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            DummyError::NoScene => "no scene loaded",
+            DummyError::NotRunning => "no plan running",
+            DummyError::BadPlaneCount => "plane count out of range",
+        })
+    }
+}
+
+/// PLACEHOLDER planner until `spacearm-core`'s step-wise planner is wired in.
+///
+/// It ignores obstacles and returns the straight line from start to goal,
+/// one waypoint per grid plane, adding exactly one waypoint per [`step`]
+/// (so a plan of n planes takes n slices). It exists so that the firmware
+/// infrastructure (link, control loop, static placement, output format) can
+/// be built and tested now; its lengths and hashes mean nothing for the
+/// project's results and are never compared with `host-sim`.
+///
+/// [`step`]: StepPlanner::step
+#[derive(Clone, Debug, PartialEq)]
+pub struct DummyPlanner {
+    start: [f32; 3],
+    goal: [f32; 3],
+    /// Moves from start to goal (waypoints = planes + 1).
+    planes: u16,
+    loaded: bool,
+    running: bool,
+    done: bool,
+    seed: u64,
+    path: Vec<[f32; 3], MAX_WAYPOINTS>,
+    length: f32,
+}
+
+impl DummyPlanner {
+    /// An empty planner; `const` so it is built at compile time inside a
+    /// `static` and never touches the stack (the real planner's state is tens
+    /// of kilobytes and must be created the same way).
+    pub const fn new() -> Self {
+        Self {
+            start: [0.0; 3],
+            goal: [0.0; 3],
+            planes: 0,
+            loaded: false,
+            running: false,
+            done: false,
+            seed: 0,
+            path: Vec::new(),
+            length: 0.0,
+        }
+    }
+
+    /// Number of slices the current plan takes.
+    pub fn planes(&self) -> u16 {
+        self.planes
+    }
+
+    fn dist(a: &[f32; 3], b: &[f32; 3]) -> f32 {
+        let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        libm::sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    }
+}
+
+impl Default for DummyPlanner {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl StepPlanner for DummyPlanner {
+    type Error = DummyError;
+
+    fn load_scene(&mut self, scene: &SceneMsg) -> Result<(), DummyError> {
+        // Validate everything before touching `self` (trait contract).
+        let along = match scene.main_axis {
+            MainAxis::X => (scene.goal[0] - scene.start[0]) / scene.spacing[0],
+            MainAxis::StartGoal => Self::dist(&scene.start, &scene.goal) / scene.spacing[0],
+        };
+        let planes = libm::ceilf(libm::fabsf(along) - 1e-4);
+        if !(planes >= 1.0 && planes < MAX_WAYPOINTS as f32) {
+            return Err(DummyError::BadPlaneCount);
+        }
+        *self = Self::new();
+        self.start = scene.start;
+        self.goal = scene.goal;
+        self.planes = planes as u16;
+        self.loaded = true;
+        Ok(())
+    }
+
+    fn start(&mut self, request: &PlanRequest) -> Result<(), DummyError> {
+        if !self.loaded {
+            return Err(DummyError::NoScene);
+        }
+        self.path.clear();
+        // Cannot fail: capacity >= 1.
+        let _ = self.path.push(self.start);
+        self.seed = request.seed;
+        self.length = 0.0;
+        self.running = true;
+        self.done = false;
+        Ok(())
+    }
+
+    fn step(&mut self) -> Result<bool, DummyError> {
+        if !self.loaded {
+            return Err(DummyError::NoScene);
+        }
+        if !self.running {
+            return Err(DummyError::NotRunning);
+        }
+        let i = self.path.len() as f32;
+        let t = i / f32::from(self.planes);
+        let p = [
+            self.start[0] + t * (self.goal[0] - self.start[0]),
+            self.start[1] + t * (self.goal[1] - self.start[1]),
+            self.start[2] + t * (self.goal[2] - self.start[2]),
+        ];
+        let prev = self.path.last().copied().unwrap_or(self.start);
+        self.length += Self::dist(&prev, &p);
+        if self.path.push(p).is_err() {
+            return Err(DummyError::BadPlaneCount);
+        }
+        if self.path.len() > usize::from(self.planes) {
+            self.running = false;
+            self.done = true;
+        }
+        Ok(self.done)
+    }
+
+    fn best(&self, out: &mut Vec<[f32; 3], MAX_WAYPOINTS>) -> Option<f32> {
+        out.clear();
+        if !self.done {
+            return None;
+        }
+        // Same capacity, cannot fail.
+        let _ = out.extend_from_slice(&self.path);
+        Some(self.length)
+    }
+
+    fn hash(&self) -> Option<u64> {
+        if !self.done {
+            return None;
+        }
+        // FNV-1a over seed, waypoint bits and length bits. Placeholder only:
+        // the real hash is the core's (grid indices + length bits, SPEC 5).
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut eat = |bytes: &[u8]| {
+            for b in bytes {
+                h ^= u64::from(*b);
+                h = h.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        };
+        eat(&self.seed.to_le_bytes());
+        for p in &self.path {
+            for c in p {
+                eat(&c.to_bits().to_le_bytes());
+            }
+        }
+        eat(&self.length.to_bits().to_le_bytes());
+        Some(h)
+    }
+}
+
+/// The paper's scene (SPEC section 1), as the ground would upload it.
+pub fn paper_scene() -> SceneMsg {
+    let frustums: [[[f32; 3]; 8]; 3] = [
+        [
+            [4.0, 4.0, 1.0],
+            [4.0, 8.0, 1.0],
+            [8.0, 4.0, 1.0],
+            [8.0, 8.0, 1.0],
+            [5.0, 5.0, 4.0],
+            [7.0, 5.0, 4.0],
+            [5.0, 7.0, 4.0],
+            [7.0, 7.0, 4.0],
+        ],
+        [
+            [10.0, 8.0, 1.25],
+            [10.0, 12.0, 1.25],
+            [14.0, 8.0, 1.25],
+            [14.0, 12.0, 1.25],
+            [11.0, 9.0, 5.0],
+            [11.0, 11.0, 5.0],
+            [13.0, 9.0, 5.0],
+            [13.0, 11.0, 5.0],
+        ],
+        [
+            [16.0, 12.0, 1.5],
+            [16.0, 16.0, 1.5],
+            [20.0, 12.0, 1.5],
+            [20.0, 16.0, 1.5],
+            [17.0, 13.0, 6.0],
+            [17.0, 15.0, 6.0],
+            [19.0, 13.0, 6.0],
+            [19.0, 15.0, 6.0],
+        ],
+    ];
+    let mut obstacles = Vec::new();
+    for f in &frustums {
+        let mut vertices = Vec::new();
+        // Capacities are MAX_VERTICES = 8 and MAX_OBSTACLES >= 3: cannot fail.
+        let _ = vertices.extend_from_slice(f);
+        let _ = obstacles.push(ObstacleMsg { vertices });
+    }
+    let mut name = heapless::String::new();
+    let _ = name.push_str("paper");
+    SceneMsg {
+        name,
+        main_axis: MainAxis::X,
+        bounds_min: [1.0, 0.0, 1.0],
+        bounds_max: [21.0, 20.0, 11.0],
+        spacing: [1.0, 1.0, 1.0],
+        window: [3, 3],
+        clearance: 0.3,
+        start: [1.0, 4.0, 2.0],
+        goal: [21.0, 14.0, 1.0],
+        obstacles,
+    }
+}
