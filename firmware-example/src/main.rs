@@ -86,7 +86,9 @@ mod target {
     // The QEMU plugin (tools/qemu-insn-plugin) counts guest instructions
     // executed between a call of `spacearm_mark_begin` and the next call of
     // `spacearm_mark_end`, finding them by symbol name. The bodies differ (the
-    // value stored) so LLVM cannot merge the two into one address.
+    // value stored) so LLVM cannot merge the two into one address, and go
+    // through `black_box` (an optimisation barrier) so the calls are not
+    // deleted as side-effect free.
 
     static MARK: AtomicU32 = AtomicU32::new(0);
 
@@ -97,7 +99,7 @@ mod target {
     #[unsafe(no_mangle)]
     #[inline(never)]
     pub extern "C" fn spacearm_mark_begin() {
-        MARK.store(1, Ordering::SeqCst);
+        MARK.store(core::hint::black_box(1), Ordering::SeqCst);
     }
 
     /// End of a measured region.
@@ -105,7 +107,7 @@ mod target {
     #[unsafe(no_mangle)]
     #[inline(never)]
     pub extern "C" fn spacearm_mark_end() {
-        MARK.store(2, Ordering::SeqCst);
+        MARK.store(core::hint::black_box(2), Ordering::SeqCst);
     }
 
     // ------------------------------------------------------- failure paths

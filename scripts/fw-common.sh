@@ -1,0 +1,34 @@
+# Shared helpers for the firmware scripts (sourced, not run).
+# Maps a target (or m4/m3 shorthand) to its QEMU machine, finds tools.
+
+fw_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+fw_target_dir="${CARGO_TARGET_DIR:-$fw_root/target}"
+
+# fw_resolve TARGET -> sets FW_TARGET FW_MACHINE FW_CPU FW_LABEL
+fw_resolve() {
+    case "$1" in
+        m4 | m4f | thumbv7em-none-eabihf)
+            FW_TARGET=thumbv7em-none-eabihf FW_MACHINE=mps2-an386 FW_CPU=cortex-m4 FW_LABEL=m4f ;;
+        m3 | thumbv7m-none-eabi)
+            FW_TARGET=thumbv7m-none-eabi FW_MACHINE=lm3s6965evb FW_CPU=cortex-m3 FW_LABEL=m3 ;;
+        *)
+            echo "unknown target '$1' (use thumbv7em-none-eabihf|m4 or thumbv7m-none-eabi|m3)" >&2
+            return 2 ;;
+    esac
+}
+
+fw_elf() {
+    echo "$fw_target_dir/$FW_TARGET/release/firmware-example"
+}
+
+# LLVM binutils shipped with rustup's llvm-tools component.
+fw_llvm_bin() {
+    local sysroot host
+    sysroot="$(rustc --print sysroot)"
+    host="$(rustc -vV | sed -n 's/^host: //p')"
+    echo "$sysroot/lib/rustlib/$host/bin"
+}
+
+fw_qemu_args() {
+    echo "-machine $FW_MACHINE -cpu $FW_CPU -nographic -semihosting-config enable=on,target=native"
+}

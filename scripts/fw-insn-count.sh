@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Counts guest instructions executed between spacearm_mark_begin() and
+# spacearm_mark_end() in the firmware, with the project's QEMU TCG plugin.
+#
+# Usage: scripts/fw-insn-count.sh <target> [--calibrate]
+#   target: thumbv7em-none-eabihf (m4) or thumbv7m-none-eabi (m3)
+#   --calibrate: build with feature insn-calibrate (loops of 1000, 2000, 4000
+#                iterations between markers) and check the counts are linear.
+# Prints: INSNS target=<target> count=<n>   (calibrate: one line per segment)
+set -euo pipefail
+source "$(dirname "$0")/fw-common.sh"
+
+[[ $# -ge 1 ]] || { sed -n 2,10p "$0" >&2; exit 2; }
+fw_resolve "$1"
+calibrate=0
+[[ "${2:-}" == "--calibrate" ]] && calibrate=1
+
+plugin="$("$fw_root/tools/qemu-insn-plugin/build.sh" "$fw_target_dir/qemu-insn-plugin")"
+features=()
+[[ $calibrate == 1 ]] && features=(--features insn-calibrate)
+(cd "$fw_root" && cargo build -q -p firmware-example --release --target "$FW_TARGET" "${features[@]}")
+elf="$(fw_elf)"
+
+nm="$(fw_llvm_bin)/llvm-nm"
+[[ -x "$nm" ]] || nm=nm
+addr() { "$nm" "$elf" | awk -v s="$1" '$3 == s { print "0x" $1 }'; }
+begin="$(addr spacearm_mark_begin)"
+end="$(addr spacearm_mark_end)"
+[[ -n "$begin" && -n "$end" ]] || { echo "marker symbols not found in $elf" >&2; exit 1; }
+
+log="$(mktemp)"
+out="$(mktemp)"
+trap 'rm -f "$log" "$out"' EXIT
+set +e
+# shellcheck disable=SC2046
+qemu-system-arm $(fw_qemu_args) -kernel "$elf" \
+    -plugin "$plugin,begin=$begin,end=$end" -d plugin -D "$log" >"$out" 2>&1
+rc=$?
+set -e
+if [[ $rc -ne 0 ]]; then
+    cat "$out" >&2
+    echo "firmware exited with status $rc" >&2
+    exit 1
+fi
+grep -E '^(MEASURED|CALIBRATE)' "$out" || true
+grep '^insn_count:' "$log" >&2 || { echo "plugin printed nothing" >&2; exit 1; }
+
+mapfile -t counts < <(sed -n 's/^insn_count: segment=[0-9]* count=\([0-9]*\)$/\1/p' "$log")
+if [[ $calibrate == 0 ]]; then
+    [[ ${#counts[@]} -eq 1 ]] || { echo "expected 1 measured segment, got ${#counts[@]}" >&2; exit 1; }
+    echo "INSNS target=$FW_TARGET count=${counts[0]}"
+else
+    iters=(1000 2000 4000)
+    [[ ${#counts[@]} -eq 3 ]] || { echo "expected 3 calibration segments, got ${#counts[@]}" >&2; exit 1; }
+    for i in 0 1 2; do
+        echo "INSNS target=$FW_TARGET segment=$i iters=${iters[$i]} count=${counts[$i]}"
+    done
+    d1=$((counts[1] - counts[0]))   # 1000 more iterations
+    d2=$((counts[2] - counts[1]))   # 2000 more iterations
+    echo "INSNS-CAL target=$FW_TARGET per_iter=$((d1 / 1000)) (d(2000-1000)=$d1 d(4000-2000)=$d2) fixed=$((counts[0] - d1))"
+    if [[ $d2 -ne $((2 * d1)) || $d1 -le 0 ]]; then
+        echo "counts are not linear in the iteration count" >&2
+        exit 1
+    fi
+fi

@@ -1,0 +1,192 @@
+/*
+ * insn_count: a QEMU TCG plugin (plugin API version 1, as exported by QEMU 7.2)
+ * that counts guest instructions executed between two marker addresses.
+ *
+ * Usage:
+ *   qemu-system-arm ... -plugin ./libinsn_count.so,begin=0x1234,end=0x1240 \
+ *                       -d plugin -D insn.log
+ *
+ * Counting: a segment opens when the instruction at `begin` is about to
+ * execute and closes when the instruction at `end` is about to execute. The
+ * count of a segment is every instruction executed in between, the marker
+ * call's own body at `begin` included, the one at `end` excluded. Several
+ * begin/end pairs give several segments. Bit 0 of the addresses (the Thumb
+ * bit of an ELF function symbol) is ignored.
+ *
+ * Every instruction carries an inline "add 1" on a global counter (exact and
+ * cheap); only the two marker instructions carry a callback, which snapshots
+ * that counter. At exit the plugin prints, through qemu_plugin_outs (shown with
+ * `-d plugin`):
+ *   insn_count: segment=<i> count=<n>          one line per closed segment
+ *   insn_count: segments=<k> total=<sum> begins=<b> ends=<e> all=<every insn>
+ *
+ * The declarations below are the subset of QEMU's qemu-plugin.h (v1) this
+ * plugin uses, written out so no QEMU headers or glib are needed to build it.
+ * Single vCPU only (the Cortex-M machines have one).
+ */
+#include <inttypes.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- qemu-plugin.h, API version 1 (subset) ---- */
+#define QEMU_PLUGIN_EXPORT __attribute__((visibility("default")))
+typedef uint64_t qemu_plugin_id_t;
+typedef struct qemu_info_t qemu_info_t; /* opaque here: not read */
+struct qemu_plugin_tb;
+struct qemu_plugin_insn;
+enum qemu_plugin_cb_flags {
+    QEMU_PLUGIN_CB_NO_REGS,
+    QEMU_PLUGIN_CB_R_REGS,
+    QEMU_PLUGIN_CB_RW_REGS,
+};
+enum qemu_plugin_op {
+    QEMU_PLUGIN_INLINE_ADD_U64,
+};
+typedef void (*qemu_plugin_vcpu_tb_trans_cb_t)(qemu_plugin_id_t id,
+                                               struct qemu_plugin_tb *tb);
+typedef void (*qemu_plugin_vcpu_udata_cb_t)(unsigned int vcpu_index,
+                                            void *userdata);
+typedef void (*qemu_plugin_udata_cb_t)(qemu_plugin_id_t id, void *userdata);
+
+void qemu_plugin_register_vcpu_tb_trans_cb(qemu_plugin_id_t id,
+                                           qemu_plugin_vcpu_tb_trans_cb_t cb);
+size_t qemu_plugin_tb_n_insns(const struct qemu_plugin_tb *tb);
+struct qemu_plugin_insn *qemu_plugin_tb_get_insn(const struct qemu_plugin_tb *tb,
+                                                 size_t idx);
+uint64_t qemu_plugin_insn_vaddr(const struct qemu_plugin_insn *insn);
+void qemu_plugin_register_vcpu_insn_exec_cb(struct qemu_plugin_insn *insn,
+                                            qemu_plugin_vcpu_udata_cb_t cb,
+                                            enum qemu_plugin_cb_flags flags,
+                                            void *userdata);
+void qemu_plugin_register_vcpu_insn_exec_inline(struct qemu_plugin_insn *insn,
+                                                enum qemu_plugin_op op,
+                                                void *ptr, uint64_t imm);
+void qemu_plugin_register_atexit_cb(qemu_plugin_id_t id,
+                                    qemu_plugin_udata_cb_t cb, void *userdata);
+void qemu_plugin_outs(const char *string);
+/* ---- end of qemu-plugin.h subset ---- */
+
+QEMU_PLUGIN_EXPORT int qemu_plugin_version = 1;
+
+#define MAX_SEGMENTS 64
+
+static uint64_t begin_addr, end_addr;
+static uint64_t all_insns;      /* bumped inline by every instruction */
+static uint64_t seg_start;
+static bool inside;
+static uint64_t begins, ends, total;
+static uint64_t segments[MAX_SEGMENTS];
+static size_t n_segments;
+
+static void on_begin(unsigned int vcpu, void *udata)
+{
+    (void)vcpu;
+    (void)udata;
+    begins++;
+    if (!inside) {
+        inside = true;
+        seg_start = all_insns;
+    }
+}
+
+static void on_end(unsigned int vcpu, void *udata)
+{
+    (void)vcpu;
+    (void)udata;
+    ends++;
+    if (inside) {
+        uint64_t n = all_insns - seg_start;
+        inside = false;
+        total += n;
+        if (n_segments < MAX_SEGMENTS) {
+            segments[n_segments] = n;
+        }
+        n_segments++;
+    }
+}
+
+static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
+{
+    (void)id;
+    size_t n = qemu_plugin_tb_n_insns(tb);
+    for (size_t i = 0; i < n; i++) {
+        struct qemu_plugin_insn *insn = qemu_plugin_tb_get_insn(tb, i);
+        uint64_t va = qemu_plugin_insn_vaddr(insn) & ~(uint64_t)1;
+        /* Marker callbacks first, so the snapshot is taken before this
+         * instruction's own increment: begin's first insn is counted, end's
+         * first insn is not. */
+        if (va == begin_addr) {
+            qemu_plugin_register_vcpu_insn_exec_cb(insn, on_begin,
+                                                   QEMU_PLUGIN_CB_NO_REGS, NULL);
+        }
+        if (va == end_addr) {
+            qemu_plugin_register_vcpu_insn_exec_cb(insn, on_end,
+                                                   QEMU_PLUGIN_CB_NO_REGS, NULL);
+        }
+        qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64,
+                                                   &all_insns, 1);
+    }
+}
+
+static void at_exit(qemu_plugin_id_t id, void *udata)
+{
+    (void)id;
+    (void)udata;
+    char line[160];
+    for (size_t i = 0; i < n_segments && i < MAX_SEGMENTS; i++) {
+        snprintf(line, sizeof line, "insn_count: segment=%zu count=%" PRIu64 "\n",
+                 i, segments[i]);
+        qemu_plugin_outs(line);
+    }
+    snprintf(line, sizeof line,
+             "insn_count: segments=%zu total=%" PRIu64 " begins=%" PRIu64
+             " ends=%" PRIu64 " all=%" PRIu64 "%s\n",
+             n_segments, total, begins, ends, all_insns,
+             inside ? " (a segment was still open at exit)" : "");
+    qemu_plugin_outs(line);
+}
+
+static bool parse_addr(const char *arg, const char *key, uint64_t *out)
+{
+    size_t k = strlen(key);
+    if (strncmp(arg, key, k) != 0 || arg[k] != '=') {
+        return false;
+    }
+    char *endp = NULL;
+    unsigned long long v = strtoull(arg + k + 1, &endp, 0);
+    if (endp == arg + k + 1 || *endp != '\0') {
+        return false;
+    }
+    *out = (uint64_t)v & ~(uint64_t)1;
+    return true;
+}
+
+QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id,
+                                           const qemu_info_t *info, int argc,
+                                           char **argv)
+{
+    (void)info;
+    bool have_begin = false, have_end = false;
+    for (int i = 0; i < argc; i++) {
+        if (parse_addr(argv[i], "begin", &begin_addr)) {
+            have_begin = true;
+        } else if (parse_addr(argv[i], "end", &end_addr)) {
+            have_end = true;
+        } else {
+            fprintf(stderr, "insn_count: bad argument '%s' (want begin=0x..,end=0x..)\n",
+                    argv[i]);
+            return -1;
+        }
+    }
+    if (!have_begin || !have_end || begin_addr == end_addr) {
+        fprintf(stderr, "insn_count: need distinct begin=ADDR and end=ADDR\n");
+        return -1;
+    }
+    qemu_plugin_register_vcpu_tb_trans_cb(id, tb_trans);
+    qemu_plugin_register_atexit_cb(id, at_exit, NULL);
+    return 0;
+}
