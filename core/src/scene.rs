@@ -285,11 +285,7 @@ fn check_numbers(p: &SceneParams) -> Result<(), SceneError> {
     if !is_finite3(&p.goal) {
         return Err(NonFinite(SceneField::Goal));
     }
-    if p.bounds_min
-        .iter()
-        .zip(&p.bounds_max)
-        .any(|(a, b)| a >= b)
-    {
+    if p.bounds_min.iter().zip(&p.bounds_max).any(|(a, b)| a >= b) {
         return Err(InvertedBounds);
     }
     // Finite was checked above, so `<=` also catches nothing-but-zero and negatives.
