@@ -112,7 +112,12 @@ impl SceneFile {
     pub fn parse(path: &Path, text: String) -> Result<SceneFile, CliError> {
         let file: FileScene = toml::from_str(&text).map_err(|e| {
             let line = e.span().map(|s| line_of(&text, s.start));
-            located(path, line, e.message().trim())
+            let key = line.and_then(|l| key_on_line(&text, l));
+            let msg = match key {
+                Some(k) => format!("{k}: {}", e.message().trim()),
+                None => e.message().trim().to_string(),
+            };
+            located(path, line, &msg)
         })?;
         let spans = FieldSpans {
             grid: file.grid.span(),
@@ -231,6 +236,14 @@ fn colony_settings(
         return Err(located(path, line, &format!("aco: {e}")));
     }
     Ok((preset, c, a.seed.unwrap_or(1)))
+}
+
+/// The key assigned on a 1-based line (`key = ...`), to name the field of a parse error.
+fn key_on_line(text: &str, line: usize) -> Option<String> {
+    let l = text.lines().nth(line.checked_sub(1)?)?;
+    let (key, _) = l.split_once('=')?;
+    let key = key.trim();
+    (!key.is_empty() && !key.starts_with('#')).then(|| key.to_string())
 }
 
 /// 1-based line of byte offset `at`.
