@@ -89,7 +89,7 @@ impl Prepared {
         let t = Instant::now();
         let stats = grid
             .build(&file.scene, heuristic.into())
-            .map_err(|e| file.field_error(SceneField::Spacing, &e.to_string()))?;
+            .map_err(|e| file.field_error(SceneField::Spacing, &format!("grid.spacing: {e}")))?;
         let build_ms = t.elapsed().as_secs_f64() * 1e3;
         if !stats.reachable {
             return Err(file.field_error(
