@@ -162,16 +162,8 @@ mod tests {
     use super::*;
     use crate::geometry::vec3;
 
-    const FRUSTUM: [[f64; 3]; 8] = [
-        [4., 4., 1.],
-        [4., 8., 1.],
-        [8., 4., 1.],
-        [8., 8., 1.],
-        [5., 5., 4.],
-        [7., 5., 4.],
-        [5., 7., 4.],
-        [7., 7., 4.],
-    ];
+    /// The paper's first obstacle.
+    const FRUSTUM: [[f64; 3]; 8] = crate::reference::PAPER_OBSTACLES[0];
 
     #[test]
     fn frustum_has_six_faces() {
