@@ -100,36 +100,35 @@ fn x_frame<const O: usize>(scene: &Scene<O>) -> Result<Frame, SceneError> {
     let p = scene.params();
     let tol = scene.tolerance();
     let min = p.bounds_min;
-    let count = |a: usize| -> Result<u32, SceneError> {
-        let (lo, hi, h) = (min[a], p.bounds_max[a], p.spacing[a]);
+    let count = |(lo, hi, h): (f64, f64, f64)| -> Result<u32, SceneError> {
         let steps = libm::floor((hi - lo) / h + 1e-9);
         if steps >= f64::from(u32::MAX / 4) {
             return Err(SceneError::GridTooLarge);
         }
         Ok(steps as u32 + 1)
     };
-    let dims = [count(0)?, count(1)?, count(2)?];
+    let (lo, hi, h) = (min, p.bounds_max, p.spacing);
+    let dims = [
+        count((lo[0], hi[0], h[0]))?,
+        count((lo[1], hi[1], h[1]))?,
+        count((lo[2], hi[2], h[2]))?,
+    ];
     check_total(dims)?;
+    // Grid index of coordinate `x` on an axis starting at `lo` with step `h` and `n` points;
+    // `fixed` forces the index (the start's and the goal's plane).
+    let snap = |x: f64, lo: f64, h: f64, n: u32, fixed: Option<u32>| -> Option<u32> {
+        let idx = fixed.map_or_else(|| libm::round((x - lo) / h), f64::from);
+        let inside = idx >= 0.0 && idx < f64::from(n);
+        (inside && libm::fabs(lo + idx * h - x) <= tol).then_some(idx as u32)
+    };
     let on_grid = |q: [f64; 3], plane: u32| -> Option<GridCoord> {
-        let mut c = [plane, 0, 0];
-        for a in 0..3 {
-            let idx = if a == 0 {
-                f64::from(plane)
-            } else {
-                libm::round((q[a] - min[a]) / p.spacing[a])
-            };
-            let dim = dims.get(a).copied().unwrap_or(0);
-            if !(idx >= 0.0 && idx < f64::from(dim)) {
-                return None;
-            }
-            if libm::fabs(min[a] + idx * p.spacing[a] - q[a]) > tol {
-                return None;
-            }
-            if let Some(slot) = c.get_mut(a) {
-                *slot = idx as u32;
-            }
-        }
-        Some(c)
+        let [n0, n1, n2] = dims;
+        let [h0, h1, h2] = p.spacing;
+        Some([
+            snap(q[0], min[0], h0, n0, Some(plane))?,
+            snap(q[1], min[1], h1, n1, None)?,
+            snap(q[2], min[2], h2, n2, None)?,
+        ])
     };
     let start = on_grid(p.start, 0).ok_or(SceneError::StartOffGrid)?;
     let goal = on_grid(p.goal, dims[0] - 1).ok_or(SceneError::GoalOffGrid)?;
@@ -195,10 +194,10 @@ fn start_goal_frame<const O: usize>(scene: &Scene<O>) -> Result<Frame, SceneErro
 /// The world axis least aligned with `e0` (ties to the lower axis), orthogonalised.
 fn cross_axis(e0: &Vec3) -> Vec3 {
     let comps = [libm::fabs(e0.x), libm::fabs(e0.y), libm::fabs(e0.z)];
-    let mut best = 0;
+    let (mut best, mut least) = (0, f64::INFINITY);
     for (i, c) in comps.iter().enumerate() {
-        if *c < comps[best] {
-            best = i;
+        if *c < least {
+            (best, least) = (i, *c);
         }
     }
     let a = match best {

@@ -28,6 +28,19 @@
 //! `static`), and every fallible operation returns a small `Copy` error enum.
 #![no_std]
 #![forbid(unsafe_code)]
+// No panics in flight code: every index is checked (`get`) or proven by a comment.
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::indexing_slicing,
+        clippy::unreachable,
+        clippy::todo,
+        clippy::unimplemented
+    )
+)]
 
 pub mod colony;
 pub mod frame;
