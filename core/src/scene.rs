@@ -170,7 +170,30 @@ pub struct Obstacle {
     pub inflated: ConvexPolyhedron,
 }
 
+impl Obstacle {
+    /// An obstacle with empty solids, filled in place by [`Scene::rebuild`].
+    const EMPTY: Obstacle = Obstacle {
+        shape: ConvexPolyhedron::empty(),
+        inflated: ConvexPolyhedron::empty(),
+    };
+}
+
+/// The parameters of [`Scene::new`].
+const TRIVIAL: SceneParams = SceneParams {
+    main_axis: MainAxis::X,
+    bounds_min: [0.0; 3],
+    bounds_max: [1.0; 3],
+    spacing: [1.0; 3],
+    window: [1, 1],
+    clearance: 0.0,
+    start: [0.0; 3],
+    goal: [1.0, 0.0, 0.0],
+};
+
 /// A validated scene with capacity for `O` obstacles.
+///
+/// Invariant: every scene is valid; [`Scene::new`] is the trivial one, and the only ways to
+/// change a scene ([`Scene::new_checked`], [`Scene::rebuild`]) validate everything.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene<const O: usize = MAX_OBSTACLES> {
     params: SceneParams,
@@ -179,34 +202,70 @@ pub struct Scene<const O: usize = MAX_OBSTACLES> {
 }
 
 impl<const O: usize> Scene<O> {
+    /// The trivial valid scene (unit box, no obstacles, S = origin, G = (1, 0, 0));
+    /// `const` so that a scene can live in a `static` and be [`Scene::rebuild`]t in place.
+    pub const fn new() -> Self {
+        Scene {
+            params: TRIVIAL,
+            bounds: Aabb {
+                min: Vec3::new(0.0, 0.0, 0.0),
+                max: Vec3::new(1.0, 1.0, 1.0),
+            },
+            obstacles: Vec::new(),
+        }
+    }
+
     /// Validates `params` and builds every obstacle from its vertex list.
     ///
     /// Frame-specific checks (start and goal on grid points for `"x"`) happen here too, so a
     /// scene that passes can always be turned into a grid frame.
     pub fn new_checked(params: SceneParams, obstacles: &[&[[f64; 3]]]) -> Result<Self, SceneError> {
+        let mut scene = Self::new();
+        scene.rebuild(params, obstacles)?;
+        Ok(scene)
+    }
+
+    /// [`Scene::new_checked`] in place: a scene of a few kilobytes never passes through the
+    /// stack. On error the scene is reset to [`Scene::new`], so it is always valid.
+    pub fn rebuild(
+        &mut self,
+        params: SceneParams,
+        obstacles: &[&[[f64; 3]]],
+    ) -> Result<(), SceneError> {
+        let result = self.fill(params, obstacles);
+        if result.is_err() {
+            self.params = TRIVIAL;
+            self.bounds = Scene::<O>::new().bounds;
+            self.obstacles.clear();
+        }
+        result
+    }
+
+    fn fill(&mut self, params: SceneParams, obstacles: &[&[[f64; 3]]]) -> Result<(), SceneError> {
         check_numbers(&params)?;
-        let mut built: Vec<Obstacle, O> = Vec::new();
+        self.obstacles.clear();
         for (i, verts) in obstacles.iter().enumerate() {
             let idx = u8::try_from(i).unwrap_or(u8::MAX);
-            let shape =
-                ConvexPolyhedron::from_vertices(verts).map_err(|e| SceneError::Obstacle(idx, e))?;
-            let inflated = shape.inflated(params.clearance);
-            built
-                .push(Obstacle { shape, inflated })
+            self.obstacles
+                .push(Obstacle::EMPTY)
                 .map_err(|_| SceneError::TooManyObstacles)?;
+            let Some(o) = self.obstacles.last_mut() else {
+                return Err(SceneError::TooManyObstacles);
+            };
+            o.shape
+                .rebuild(verts)
+                .map_err(|e| SceneError::Obstacle(idx, e))?;
+            o.inflated.clone_from(&o.shape);
+            o.inflated.inflate(params.clearance);
         }
-        let bounds = Aabb {
+        self.params = params;
+        self.bounds = Aabb {
             min: vec3(params.bounds_min),
             max: vec3(params.bounds_max),
         };
-        let scene = Scene {
-            params,
-            bounds,
-            obstacles: built,
-        };
-        scene.check_endpoints()?;
-        crate::frame::Frame::new(&scene)?;
-        Ok(scene)
+        self.check_endpoints()?;
+        crate::frame::Frame::new(self)?;
+        Ok(())
     }
 
     /// The validated numbers.
@@ -265,6 +324,12 @@ impl<const O: usize> Scene<O> {
             }
         }
         Ok(())
+    }
+}
+
+impl<const O: usize> Default for Scene<O> {
+    fn default() -> Self {
+        Self::new()
     }
 }
 

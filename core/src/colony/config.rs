@@ -75,6 +75,21 @@ pub struct ColonyConfig {
 }
 
 impl ColonyConfig {
+    /// All zeros: the placeholder of an idle colony (it does not validate).
+    pub const IDLE: ColonyConfig = ColonyConfig {
+        algorithm: Algorithm::Improved,
+        ants: 0,
+        iterations: 0,
+        q0: 0.0,
+        local_decay: 0.0,
+        rho: 0.0,
+        deposit: 0.0,
+        tau0_ratio: 0.0,
+        tau_min_ratio: 0.0,
+        alpha: 0,
+        beta: 0,
+    };
+
     /// The improved colony with a preset.
     pub const fn improved(preset: Preset) -> Self {
         match preset {

@@ -124,7 +124,8 @@ pub struct Colony<K: Kernel, const P: usize, const N: usize, const A: usize, con
 impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     Colony<K, P, N, A, I>
 {
-    /// An idle colony; `const` so it can be a `static`.
+    /// An idle colony; `const` so it can be a `static`, and all-zero bytes so that a
+    /// `static` lands in `.bss` rather than in flash.
     pub const fn new() -> Self {
         Colony {
             tau: [K::TAU_ZERO; P],
@@ -139,10 +140,10 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             iter: 0,
             moves: 0,
             points: 0,
-            config: ColonyConfig::classic(),
+            config: ColonyConfig::IDLE,
             consts: K::CONSTS_ZERO,
             literal: false,
-            consts_beta_one: true,
+            consts_beta_one: false,
             q0_threshold: 0,
             rng: None,
             generation: 0,

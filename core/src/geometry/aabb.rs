@@ -13,10 +13,10 @@ pub struct Aabb {
 
 impl Aabb {
     /// The empty box (`min > max`), the neutral element of [`Aabb::grow`].
-    pub fn empty() -> Self {
+    pub const fn empty() -> Self {
         Aabb {
-            min: Vec3::repeat(f64::INFINITY),
-            max: Vec3::repeat(f64::NEG_INFINITY),
+            min: Vec3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
+            max: Vec3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
         }
     }
 

@@ -47,34 +47,34 @@ impl fmt::Display for HullError {
 
 impl core::error::Error for HullError {}
 
-/// Validated vertices, their tolerance and the hull's face planes.
-pub(super) struct Hull {
-    pub vertices: Vec<Vec3, MAX_VERTICES>,
-    pub faces: Vec<Plane, MAX_FACES>,
-}
-
-/// Builds the hull of `input`: validates, then collects the distinct supporting planes.
-pub(super) fn hull(input: &[[f64; 3]]) -> Result<Hull, HullError> {
-    let vertices = checked_vertices(input)?;
-    let tol = tolerance(&vertices);
-    let mut faces: Vec<Plane, MAX_FACES> = Vec::new();
+/// Builds the hull of `input` into `vertices` and `faces` (cleared first): validates, then
+/// collects the distinct supporting planes. Writing into caller storage keeps the ~1.3 KB of
+/// a hull off the stack, which matters on a microcontroller.
+pub(super) fn hull_into(
+    input: &[[f64; 3]],
+    vertices: &mut Vec<Vec3, MAX_VERTICES>,
+    faces: &mut Vec<Plane, MAX_FACES>,
+) -> Result<(), HullError> {
+    faces.clear();
+    checked_vertices(input, vertices)?;
+    let tol = tolerance(vertices);
     let mut spans_volume = false;
     let n = vertices.len();
     for i in 0..n {
         for j in (i + 1)..n {
             for k in (j + 1)..n {
-                let Some(plane) = triple_plane(&vertices, [i, j, k]) else {
+                let Some(plane) = triple_plane(vertices, [i, j, k]) else {
                     continue;
                 };
-                match side_of_all(&plane, &vertices, tol) {
+                match side_of_all(&plane, vertices, tol) {
                     Side::Mixed => spans_volume = true,
                     Side::Inside => {
-                        spans_volume |= !plane_is_flat(&plane, &vertices, tol);
-                        push_unique(&mut faces, plane, tol)?;
+                        spans_volume |= !plane_is_flat(&plane, vertices, tol);
+                        push_unique(faces, plane, tol)?;
                     }
                     Side::Outside => {
-                        spans_volume |= !plane_is_flat(&plane, &vertices, tol);
-                        push_unique(&mut faces, plane.flipped(), tol)?;
+                        spans_volume |= !plane_is_flat(&plane, vertices, tol);
+                        push_unique(faces, plane.flipped(), tol)?;
                     }
                 }
             }
@@ -83,10 +83,14 @@ pub(super) fn hull(input: &[[f64; 3]]) -> Result<Hull, HullError> {
     if !spans_volume || faces.len() < 4 {
         return Err(HullError::Coplanar);
     }
-    Ok(Hull { vertices, faces })
+    Ok(())
 }
 
-fn checked_vertices(input: &[[f64; 3]]) -> Result<Vec<Vec3, MAX_VERTICES>, HullError> {
+fn checked_vertices(
+    input: &[[f64; 3]],
+    out: &mut Vec<Vec3, MAX_VERTICES>,
+) -> Result<(), HullError> {
+    out.clear();
     if input.len() < 4 {
         return Err(HullError::TooFewVertices);
     }
@@ -96,18 +100,17 @@ fn checked_vertices(input: &[[f64; 3]]) -> Result<Vec<Vec3, MAX_VERTICES>, HullE
     if !input.iter().all(super::is_finite3) {
         return Err(HullError::NonFinite);
     }
-    let mut out: Vec<Vec3, MAX_VERTICES> = Vec::new();
     for p in input {
         // Cannot fail: input.len() <= MAX_VERTICES was checked above.
         out.push(vec3(*p)).map_err(|_| HullError::TooManyVertices)?;
     }
-    let tol = tolerance(&out);
+    let tol = tolerance(out);
     for (i, a) in out.iter().enumerate() {
         if out.iter().take(i).any(|b| (a - b).norm() <= tol) {
             return Err(HullError::DuplicateVertex(i as u8));
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Absolute tolerance: 1e-9 of the vertex set's extent (at least 1e-12).

@@ -1,6 +1,6 @@
 //! Convex polyhedra as intersections of half-spaces, and the exact closed segment test.
 
-use super::hull::{HullError, MAX_FACES, MAX_VERTICES, hull};
+use super::hull::{HullError, MAX_FACES, MAX_VERTICES, hull_into};
 use super::{Aabb, Vec3};
 use heapless::Vec;
 
@@ -40,34 +40,59 @@ pub struct ConvexPolyhedron {
 }
 
 impl ConvexPolyhedron {
+    /// A solid with no faces (it contains every point); the state before [`Self::rebuild`].
+    pub const fn empty() -> Self {
+        ConvexPolyhedron {
+            vertices: Vec::new(),
+            faces: Vec::new(),
+            bounds: Aabb::empty(),
+        }
+    }
+
     /// The convex hull of `vertices`; degenerate input is an error, never a silent skip.
     pub fn from_vertices(vertices: &[[f64; 3]]) -> Result<Self, HullError> {
-        let h = hull(vertices)?;
+        let mut p = Self::empty();
+        p.rebuild(vertices)?;
+        Ok(p)
+    }
+
+    /// Replaces this solid, in place, by the convex hull of `vertices`. On error the solid
+    /// is left empty.
+    pub fn rebuild(&mut self, vertices: &[[f64; 3]]) -> Result<(), HullError> {
+        let built = hull_into(vertices, &mut self.vertices, &mut self.faces);
+        if let Err(e) = built {
+            self.vertices.clear();
+            self.faces.clear();
+            self.bounds = Aabb::empty();
+            return Err(e);
+        }
         let mut bounds = Aabb::empty();
-        h.vertices.iter().for_each(|v| bounds.grow(v));
-        Ok(ConvexPolyhedron {
-            vertices: h.vertices,
-            faces: h.faces,
-            bounds,
-        })
+        self.vertices.iter().for_each(|v| bounds.grow(v));
+        self.bounds = bounds;
+        Ok(())
     }
 
     /// This solid with every face pushed out by `clearance` (SPEC §2: `d <- d + clearance`).
-    ///
-    /// Pushing planes out grows sharp corners further than `clearance`, so the bounding box is
-    /// recomputed from the vertices of the inflated solid (intersections of face triples).
-    /// `clearance` must be finite and non-negative; otherwise the solid is returned unchanged.
     pub fn inflated(&self, clearance: f64) -> Self {
-        if !(clearance.is_finite() && clearance > 0.0) {
-            return self.clone();
-        }
         let mut out = self.clone();
-        out.faces.iter_mut().for_each(|f| f.offset += clearance);
-        out.bounds = out.corner_bounds().unwrap_or(Aabb {
+        out.inflate(clearance);
+        out
+    }
+
+    /// Pushes every face out by `clearance`, in place. Pushing planes out grows sharp
+    /// corners further than `clearance`, so the bounding box is recomputed from the vertices
+    /// of the inflated solid (intersections of face triples). A `clearance` that is not
+    /// finite and positive leaves the solid unchanged.
+    pub fn inflate(&mut self, clearance: f64) {
+        if !(clearance.is_finite() && clearance > 0.0) {
+            return;
+        }
+        self.faces.iter_mut().for_each(|f| f.offset += clearance);
+        let grown = Aabb {
             min: self.bounds.min - Vec3::repeat(clearance * 1e3),
             max: self.bounds.max + Vec3::repeat(clearance * 1e3),
-        });
-        out
+        };
+        self.bounds = self.corner_bounds().unwrap_or(grown);
     }
 
     /// The original vertices (before any inflation).

@@ -41,7 +41,8 @@ impl Offsets {
             fixed: [0; MAX_OFFSETS],
             inv_len: [0; MAX_OFFSETS],
             len_ratio: [0; MAX_OFFSETS],
-            d_max: 1.0,
+            // Zero, so that an unbuilt grid is all-zero bytes (it lands in .bss, not flash).
+            d_max: 0.0,
         }
     }
 
@@ -54,6 +55,7 @@ impl Offsets {
         let plane = (rows * cols) as i32;
         let mut n = 0usize;
         let mut d_min = f64::INFINITY;
+        t.d_max = 0.0;
         for dj in -wa..=wa {
             for dk in -wb..=wb {
                 if n >= MAX_OFFSETS {
@@ -143,6 +145,9 @@ impl Offsets {
 
     /// Converts a world length to fixed point (rounded; saturates at `u64::MAX`).
     pub fn world_to_fixed(&self, len: f64) -> u64 {
+        if self.d_max <= 0.0 {
+            return 0;
+        }
         let v = libm::round(libm::ldexp(len / self.d_max, LENGTH_FRAC_BITS as i32));
         if v >= 1.8e19 {
             u64::MAX
