@@ -47,8 +47,13 @@ grep '^insn_count:' "$log" >&2 || { echo "plugin printed nothing" >&2; exit 1; }
 
 mapfile -t counts < <(sed -n 's/^insn_count: segment=[0-9]* count=\([0-9]*\)$/\1/p' "$log")
 if [[ $calibrate == 0 ]]; then
-    [[ ${#counts[@]} -eq 1 ]] || { echo "expected 1 measured segment, got ${#counts[@]}" >&2; exit 1; }
-    echo "INSNS target=$FW_TARGET count=${counts[0]}"
+    # Segments, as the image's MEASURED lines say: 0 load_scene (grid build),
+    # 1 full improved run preset=paper, 2 full improved run preset=tuned.
+    [[ ${#counts[@]} -eq 3 ]] || { echo "expected 3 measured segments, got ${#counts[@]}" >&2; exit 1; }
+    what=(load_scene run-paper run-tuned)
+    for i in 0 1 2; do
+        echo "INSNS target=$FW_TARGET segment=$i what=${what[$i]} count=${counts[$i]}"
+    done
 else
     iters=(1000 2000 4000)
     [[ ${#counts[@]} -eq 3 ]] || { echo "expected 3 calibration segments, got ${#counts[@]}" >&2; exit 1; }

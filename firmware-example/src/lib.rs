@@ -7,9 +7,10 @@
 //!
 //! * [`app::Controller`] — the control loop: one bounded planning slice per
 //!   fixed period, busy pin high around the slice, framed link in and out.
-//! * [`planner::StepPlanner`] — what the loop needs from a planner;
-//!   [`planner::DummyPlanner`] is a PLACEHOLDER until `spacearm-core`'s
-//!   step-wise planner is wired in.
+//! * [`planner::StepPlanner`] — what the loop needs from a planner.
+//! * [`core_planner::CorePlanner`] — the real planner: `spacearm-core`'s grid
+//!   and colony, all state in one static value. [`planner::DummyPlanner`] is a
+//!   cheap test double for the application-layer tests.
 //! * [`wire`] — message types and framing.
 //! * [`link::MemLink`] — an in-memory byte link (loopback ground station).
 //!
@@ -49,9 +50,11 @@
 #![forbid(unsafe_code)]
 
 pub mod app;
+pub mod core_planner;
 pub mod link;
 pub mod planner;
 pub mod wire;
 
 pub use app::{AppBuffers, Controller};
+pub use core_planner::{CorePlanner, PlanError};
 pub use planner::{DummyPlanner, StepPlanner};

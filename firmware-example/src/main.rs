@@ -34,15 +34,23 @@ mod target {
 
     // ------------------------------------------------------------ the planner
     //
-    // SWAP POINT: the real planner plugs in here. Its type needs a
-    // `const fn new()` whose value is all zero bytes (so the ~45 KB state
-    // lands in .bss, costing no flash) and an `impl StepPlanner`.
+    // The planner's type has a `const fn new()` whose value is all zero bytes
+    // (so the ~48 KB state lands in .bss, costing no flash).
+
+    /// The colony arithmetic: fixed point (flight), or the f32 reference with
+    /// the `f32-reference` feature (instruction counts only; over the RAM budget).
+    #[cfg(not(feature = "f32-reference"))]
+    type Kern = spacearm_core::colony::Fixed;
+    #[cfg(feature = "f32-reference")]
+    type Kern = spacearm_core::colony::Float;
+    /// Printed as `kernel=` (same names as `host-sim --kernel`).
+    #[cfg(not(feature = "f32-reference"))]
+    const KERNEL_NAME: &str = "fixed";
+    #[cfg(feature = "f32-reference")]
+    const KERNEL_NAME: &str = "f32";
 
     /// The planner this image runs.
-    type Planner = firmware_example::planner::DummyPlanner;
-    /// Printed as `NOTE planner=...` so placeholder output is never mistaken
-    /// for real results.
-    const PLANNER_NAME: &str = "dummy";
+    type Planner = firmware_example::core_planner::CorePlanner<Kern>;
     /// The planner's whole state, placed by the linker, never on the stack.
     static PLANNER: ConstStaticCell<Planner> = ConstStaticCell::new(Planner::new());
 
@@ -51,14 +59,17 @@ mod target {
     /// Control period. Under QEMU the time is not meaningful; on a board this
     /// is the rate the loop keeps while planning advances one slice per period.
     const PERIOD_NS: u32 = 1_000_000;
-    /// Fixed seeds planned through the control loop.
+    /// Fixed seeds planned through the control loop, for each preset.
     const SEEDS: [u64; 3] = [1, 2, 3];
+    /// Presets planned (`paper` is `scenes/paper.toml`'s default).
+    const PRESETS: [Preset; 2] = [Preset::Paper, Preset::Tuned];
     /// Periods allowed for one plan before the image fails (bounded loop).
     const MAX_PERIODS: u32 = 100_000;
     /// Slices allowed in the measured run.
     const MAX_STEPS: u32 = 10_000_000;
 
-    /// Budgets from issue 4, checked by the image itself.
+    /// Budgets from issue 4, checked by the image itself (the f32 reference
+    /// image is for instruction counts and reports its overrun instead).
     const PLANNER_RAM_BUDGET: usize = 48 * 1024;
     const STACK_BUDGET: usize = 8 * 1024;
     const FLASH_BUDGET: usize = 128 * 1024;
@@ -185,8 +196,9 @@ mod target {
         scene: SceneMsg,
         /// Decode slot for waypoint replies.
         slot: WaypointsMsg,
-        /// Seed, length and hash of the first plan (for the determinism check).
-        first: Option<(u64, f32, u64)>,
+        /// Hash and exact length of the seed-1 plan of each preset (for the
+        /// determinism check of the measured run).
+        first: [Option<(u64, f64)>; 2],
         bad_replies: u32,
     }
 
@@ -198,7 +210,7 @@ mod target {
                 tx: [0; MAX_WIRE + 1],
                 scene: SceneMsg::empty(),
                 slot: WaypointsMsg::new(),
-                first: None,
+                first: [None; 2],
                 bad_replies: 0,
             }
         }
@@ -258,6 +270,7 @@ mod target {
         SceneRejected,
         Timeout(u64),
         PlanFailed(u64),
+        HashMismatch(u64),
         Planner(<Planner as StepPlanner>::Error),
         StepLimit,
         Nondeterministic,
@@ -277,6 +290,9 @@ mod target {
                     write!(f, "seed {s}: no result within {MAX_PERIODS} periods")
                 }
                 FwError::PlanFailed(s) => write!(f, "seed {s}: planner failed"),
+                FwError::HashMismatch(s) => {
+                    write!(f, "seed {s}: waypoints frame and planner disagree")
+                }
                 FwError::Planner(e) => write!(f, "planner: {e}"),
                 FwError::StepLimit => write!(f, "measured run exceeded {MAX_STEPS} slices"),
                 FwError::Nondeterministic => {
@@ -379,8 +395,10 @@ mod target {
             BOARD
         );
         hprintln!(
-            "NOTE planner={} (placeholder until spacearm-core's step-wise planner is wired; lengths/hashes are not host-comparable)",
-            PLANNER_NAME
+            "NOTE planner=spacearm-core kernel={} grid_bytes={} planner_state={}",
+            KERNEL_NAME,
+            core::mem::size_of::<spacearm_core::reference::SmallGrid>(),
+            core::mem::size_of::<Planner>()
         );
         selftests();
 
@@ -411,42 +429,57 @@ mod target {
         }
 
         let mut periods_total = 0u32;
-        for seed in SEEDS {
-            let req = PlanRequest {
-                seed,
-                algorithm: Algorithm::Improved,
-                preset: Preset::Paper,
-            };
-            ground.send(ctl.link_mut(), &CommandRef::StartPlan(req))?;
-            let mut got = false;
-            let mut done = false;
-            for _ in 0..MAX_PERIODS {
-                ctl.run_period().map_err(FwError::App)?;
-                periods_total += 1;
-                let (w, state) = ground.drain(ctl.link_mut());
-                got |= w;
-                match state {
-                    Some(PlanState::Done) => {
-                        done = true;
-                        break;
+        for (pi, preset) in PRESETS.into_iter().enumerate() {
+            for seed in SEEDS {
+                let req = PlanRequest {
+                    seed,
+                    algorithm: Algorithm::Improved,
+                    preset,
+                };
+                ground.send(ctl.link_mut(), &CommandRef::StartPlan(req))?;
+                let mut got = false;
+                let mut done = false;
+                for _ in 0..MAX_PERIODS {
+                    ctl.run_period().map_err(FwError::App)?;
+                    periods_total += 1;
+                    let (w, state) = ground.drain(ctl.link_mut());
+                    got |= w;
+                    match state {
+                        Some(PlanState::Done) => {
+                            done = true;
+                            break;
+                        }
+                        Some(PlanState::Failed) => return Err(FwError::PlanFailed(seed)),
+                        _ => {}
                     }
-                    Some(PlanState::Failed) => return Err(FwError::PlanFailed(seed)),
-                    _ => {}
                 }
-            }
-            let w = &ground.slot;
-            if !(done && got && w.seed == seed) {
-                return Err(FwError::Timeout(seed));
-            }
-            hprintln!(
-                "PLAN scene={} seed={} length={} hash={:016x}",
-                ground.scene.name,
-                w.seed,
-                w.length,
-                w.hash
-            );
-            if ground.first.is_none() {
-                ground.first = Some((w.seed, w.length, w.hash));
+                let w = &ground.slot;
+                if !(done && got && w.seed == seed) {
+                    return Err(FwError::Timeout(seed));
+                }
+                // The frame carries the length as f32; the PLAN line prints
+                // the planner's exact f64 (the one `host-sim` prints and the
+                // hash covers), after checking the frame's hash against it.
+                let length = ctl
+                    .planner()
+                    .best_length()
+                    .ok_or(FwError::PlanFailed(seed))?;
+                if ctl.planner().hash() != Some(w.hash) {
+                    return Err(FwError::HashMismatch(seed));
+                }
+                hprintln!(
+                    "PLAN scene={} seed={} length={} hash={:016x} preset={} algorithm=improved kernel={} waypoints={}",
+                    ground.scene.name,
+                    w.seed,
+                    length,
+                    w.hash,
+                    preset_name(preset),
+                    KERNEL_NAME,
+                    w.points.len()
+                );
+                if seed == SEEDS[0] {
+                    ground.first[pi] = Some((w.hash, length));
+                }
             }
         }
         let stats = *ctl.stats();
@@ -469,53 +502,65 @@ mod target {
         memory_report()
     }
 
-    /// One full run of the planner alone between the instruction-count
-    /// markers, outside the control loop (no link, no delay), checked
-    /// bit-for-bit against the control-loop run of the same seed.
+    fn preset_name(p: Preset) -> &'static str {
+        match p {
+            Preset::Paper => "paper",
+            Preset::Tuned => "tuned",
+        }
+    }
+
+    /// The planner alone between the instruction-count markers, outside the
+    /// control loop (no link, no delay), in three segments: 0 = `load_scene`
+    /// (scene validation + grid build), 1 = one full improved run (start + all
+    /// iterations) with the paper preset, 2 = the same with the tuned preset,
+    /// both seed 1 and checked bit-for-bit against the control-loop runs.
     #[cfg(not(feature = "insn-calibrate"))]
     fn measured_run(
         planner: &mut Planner,
         scene: &SceneMsg,
-        reference: Option<(u64, f32, u64)>,
+        reference: [Option<(u64, f64)>; 2],
     ) -> Result<(), FwError> {
-        let req = PlanRequest {
-            seed: SEEDS[0],
-            algorithm: Algorithm::Improved,
-            preset: Preset::Paper,
-        };
-        let mut steps = 0u32;
         spacearm_mark_begin();
-        planner.load_scene(scene).map_err(FwError::Planner)?;
-        planner.start(&req).map_err(FwError::Planner)?;
-        loop {
-            steps += 1;
-            if planner.step().map_err(FwError::Planner)? {
-                break;
-            }
-            if steps >= MAX_STEPS {
-                return Err(FwError::StepLimit);
-            }
-        }
+        let loaded = planner.load_scene(scene);
         spacearm_mark_end();
-        let hash = planner.hash();
-        hprintln!(
-            "MEASURED seed={} slices={} hash={:016x} (between spacearm_mark_begin/end)",
-            req.seed,
-            steps,
-            hash.unwrap_or(0)
-        );
-        let mut path = heapless::Vec::new();
-        let length = planner.best(&mut path);
-        match reference {
-            Some((seed, l, h))
-                if seed == req.seed
-                    && Some(h) == hash
-                    && length.map(f32::to_bits) == Some(l.to_bits()) =>
-            {
-                Ok(())
+        loaded.map_err(FwError::Planner)?;
+        hprintln!("MEASURED segment=0 what=load_scene (scene checks + grid build)");
+        for (pi, preset) in PRESETS.into_iter().enumerate() {
+            let req = PlanRequest {
+                seed: SEEDS[0],
+                algorithm: Algorithm::Improved,
+                preset,
+            };
+            let mut steps = 0u32;
+            spacearm_mark_begin();
+            planner.start(&req).map_err(FwError::Planner)?;
+            loop {
+                steps += 1;
+                if planner.step().map_err(FwError::Planner)? {
+                    break;
+                }
+                if steps >= MAX_STEPS {
+                    return Err(FwError::StepLimit);
+                }
             }
-            _ => Err(FwError::Nondeterministic),
+            spacearm_mark_end();
+            let hash = planner.hash();
+            hprintln!(
+                "MEASURED segment={} what=run preset={} seed={} slices={} hash={:016x}",
+                pi + 1,
+                preset_name(preset),
+                req.seed,
+                steps,
+                hash.unwrap_or(0)
+            );
+            let length = planner.best_length();
+            match reference[pi] {
+                Some((h, l))
+                    if Some(h) == hash && length.map(f64::to_bits) == Some(l.to_bits()) => {}
+                _ => return Err(FwError::Nondeterministic),
+            }
         }
+        Ok(())
     }
 
     /// Calibration workload for the instruction-count plugin: loops of N, 2N
@@ -525,7 +570,7 @@ mod target {
     fn measured_run(
         _planner: &mut Planner,
         _scene: &SceneMsg,
-        _reference: Option<(u64, f32, u64)>,
+        _reference: [Option<(u64, f64)>; 2],
     ) -> Result<(), FwError> {
         #[inline(never)]
         fn workload(n: u32) -> u32 {
@@ -550,6 +595,7 @@ mod target {
         // Flash: vector table + .text + .rodata + the .data load image.
         let flash_used = l.data_load + len(l.data);
         let planner_ram = core::mem::size_of::<ConstStaticCell<Planner>>();
+        let planner_over = planner_ram > PLANNER_RAM_BUDGET;
         let stack_hwm = linker::stack_high_water(l.stack.0, l.stack.1);
         hprintln!(
             "MEM text={} rodata={} data={} bss={} flash_used={} ram_static={} planner_state={}",
@@ -567,7 +613,14 @@ mod target {
             len(l.stack),
             STACK_BUDGET
         );
-        if planner_ram > PLANNER_RAM_BUDGET {
+        if planner_over && cfg!(feature = "f32-reference") {
+            hprintln!(
+                "NOTE planner_state {} exceeds budget {} by {} (f32 reference image, counts only)",
+                planner_ram,
+                PLANNER_RAM_BUDGET,
+                planner_ram - PLANNER_RAM_BUDGET
+            );
+        } else if planner_over {
             return Err(FwError::Budget(
                 "planner_state",
                 planner_ram,

@@ -2,8 +2,9 @@
 //!
 //! The control loop must keep its period, so it never calls "plan"; it calls
 //! [`StepPlanner::step`] once per period and each call does a bounded slice of
-//! work. The real planner (`spacearm-core`'s step-wise API) is wired in behind
-//! this trait; until then [`DummyPlanner`] stands in.
+//! work. The real planner is [`crate::core_planner::CorePlanner`];
+//! [`DummyPlanner`] is a cheap, obstacle-blind test double for the
+//! application-layer tests.
 
 use core::fmt;
 
@@ -52,14 +53,14 @@ impl fmt::Display for DummyError {
     }
 }
 
-/// PLACEHOLDER planner until `spacearm-core`'s step-wise planner is wired in.
+/// TEST DOUBLE: a straight-line planner for the application-layer tests.
 ///
 /// It ignores obstacles and returns the straight line from start to goal,
 /// one waypoint per grid plane, adding exactly one waypoint per [`step`]
-/// (so a plan of n planes takes n slices). It exists so that the firmware
-/// infrastructure (link, control loop, static placement, output format) can
-/// be built and tested now; its lengths and hashes mean nothing for the
-/// project's results and are never compared with `host-sim`.
+/// (so a plan of n planes takes n slices, which the tests count on). Its
+/// lengths and hashes mean nothing for the project's results and are never
+/// compared with `host-sim`; the firmware image runs
+/// [`crate::core_planner::CorePlanner`].
 ///
 /// [`step`]: StepPlanner::step
 #[derive(Clone, Debug, PartialEq)]
@@ -206,59 +207,39 @@ impl StepPlanner for DummyPlanner {
     }
 }
 
-/// The paper's scene (SPEC section 1), as the ground would upload it.
+/// The paper's scene (SPEC section 1), as the ground would upload it: the
+/// core's [`PAPER_PARAMS`](spacearm_core::reference::PAPER_PARAMS) and
+/// [`PAPER_OBSTACLES`](spacearm_core::reference::PAPER_OBSTACLES) narrowed to
+/// the wire's `f32` (every value is a short decimal, so
+/// [`crate::core_planner::widen`] recovers the exact `f64`).
 pub fn paper_scene() -> SceneMsg {
-    let frustums: [[[f32; 3]; 8]; 3] = [
-        [
-            [4.0, 4.0, 1.0],
-            [4.0, 8.0, 1.0],
-            [8.0, 4.0, 1.0],
-            [8.0, 8.0, 1.0],
-            [5.0, 5.0, 4.0],
-            [7.0, 5.0, 4.0],
-            [5.0, 7.0, 4.0],
-            [7.0, 7.0, 4.0],
-        ],
-        [
-            [10.0, 8.0, 1.25],
-            [10.0, 12.0, 1.25],
-            [14.0, 8.0, 1.25],
-            [14.0, 12.0, 1.25],
-            [11.0, 9.0, 5.0],
-            [11.0, 11.0, 5.0],
-            [13.0, 9.0, 5.0],
-            [13.0, 11.0, 5.0],
-        ],
-        [
-            [16.0, 12.0, 1.5],
-            [16.0, 16.0, 1.5],
-            [20.0, 12.0, 1.5],
-            [20.0, 16.0, 1.5],
-            [17.0, 13.0, 6.0],
-            [17.0, 15.0, 6.0],
-            [19.0, 13.0, 6.0],
-            [19.0, 15.0, 6.0],
-        ],
-    ];
+    use spacearm_core::reference::{PAPER_OBSTACLES, PAPER_PARAMS as P};
+    let f3 = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32];
     let mut obstacles = Vec::new();
-    for f in &frustums {
+    for f in &PAPER_OBSTACLES {
         let mut vertices = Vec::new();
-        // Capacities are MAX_VERTICES = 8 and MAX_OBSTACLES >= 3: cannot fail.
-        let _ = vertices.extend_from_slice(f);
+        for v in f {
+            // MAX_VERTICES = 8 vertices per frustum: cannot fail.
+            let _ = vertices.push(f3(*v));
+        }
+        // MAX_OBSTACLES >= 3: cannot fail.
         let _ = obstacles.push(ObstacleMsg { vertices });
     }
     let mut name = heapless::String::new();
     let _ = name.push_str("paper");
     SceneMsg {
         name,
-        main_axis: MainAxis::X,
-        bounds_min: [1.0, 0.0, 1.0],
-        bounds_max: [21.0, 20.0, 11.0],
-        spacing: [1.0, 1.0, 1.0],
-        window: [3, 3],
-        clearance: 0.3,
-        start: [1.0, 4.0, 2.0],
-        goal: [21.0, 14.0, 1.0],
+        main_axis: match P.main_axis {
+            spacearm_core::scene::MainAxis::X => MainAxis::X,
+            spacearm_core::scene::MainAxis::StartGoal => MainAxis::StartGoal,
+        },
+        bounds_min: f3(P.bounds_min),
+        bounds_max: f3(P.bounds_max),
+        spacing: f3(P.spacing),
+        window: [P.window[0] as u8, P.window[1] as u8],
+        clearance: P.clearance as f32,
+        start: f3(P.start),
+        goal: f3(P.goal),
         obstacles,
     }
 }
