@@ -1,5 +1,6 @@
 //! Colony parameters, the presets, and their validation.
 
+use crate::grid::Heuristic;
 use core::fmt;
 
 /// Which colony to run.
@@ -24,14 +25,33 @@ impl Algorithm {
 /// Named parameter sets of the improved colony.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Preset {
-    /// Table 4 of the paper: 20 ants, ς = 0.9, ρ = 0.2, 100 iterations, K = 100, q0 = 0.5.
+    /// Table 4 of the paper: 20 ants, ς = 0.9, ρ = 0.2, 100 iterations, K = 100, q0 = 0.5;
+    /// τ0 = 0.01·τmax, τmin = 0.001·τmax (the paper has none). Meant for a
+    /// [`Heuristic::Ratio`] grid (η = S/(D·Q), SPEC §3), where it keeps exactly the paper's
+    /// rules. Paper scene, seeds 1..=100: mean +14% over the grid optimum, none optimal.
     Paper,
-    /// The project's measured best (see the README); the default.
+    /// The project's measured best, the default: the paper's rules (eqs. 9–13, q0 rule,
+    /// clamp) with q0 = 0.95, ς = 0.3, ρ = 0.2, 20 ants, 100 iterations, K = 100,
+    /// τ0 = 0.01·τmax, τmin = 0.001·τmax, on a [`Heuristic::Detour`] grid (λ = 3). Paper
+    /// scene, seeds 1..=100: every run reaches the grid optimum (on a Ratio grid the same
+    /// numbers give +3.1%: the ratio heuristic's preference for straight moves, not the
+    /// parameters, was the limit). Measured with `examples/tune.rs`.
     #[default]
     Tuned,
 }
 
 impl Preset {
+    /// The grid heuristic this preset's parameters are meant for: build the grid with it
+    /// (`Paper`: [`Heuristic::Ratio`], the SPEC default η = S/(D·Q); `Tuned`:
+    /// [`Heuristic::Detour`]). A colony runs on whatever grid it is given; this says which one
+    /// the measured figures refer to.
+    pub const fn heuristic(self) -> Heuristic {
+        match self {
+            Preset::Paper => Heuristic::Ratio,
+            Preset::Tuned => Heuristic::Detour,
+        }
+    }
+
     /// The name used in scene files and on command lines.
     pub fn name(self) -> &'static str {
         match self {
@@ -70,12 +90,12 @@ pub struct ColonyConfig {
     /// Classic: α, the pheromone exponent (only 1 is supported: Ant System's standard value).
     pub alpha: u8,
     /// Heuristic exponent β, 0..=8: classic τ·η^β; the improved colony uses 1 (the paper's
-    /// τ·H) unless changed.
+    /// τ·H) unless changed. On a [`Heuristic::Detour`] grid, η^β = S^β·e^(−β·λ·(D + Q*)).
     pub beta: u8,
 }
 
 impl ColonyConfig {
-    /// The improved colony with a preset.
+    /// The improved colony with a preset (build the grid with [`Preset::heuristic`]).
     pub const fn improved(preset: Preset) -> Self {
         match preset {
             Preset::Paper => ColonyConfig {
@@ -108,7 +128,8 @@ impl ColonyConfig {
     }
 
     /// The classic Ant System with the standard α = 1, β = 2, ρ = 0.5, Q = 100 (Dorigo,
-    /// Maniezzo & Colorni 1996), and the paper preset's 20 ants × 100 iterations.
+    /// Maniezzo & Colorni 1996), and the paper preset's 20 ants × 100 iterations. It runs on
+    /// any grid; on a [`Heuristic::Detour`] grid its η^β uses that heuristic (see `beta`).
     pub const fn classic() -> Self {
         ColonyConfig {
             algorithm: Algorithm::Classic,

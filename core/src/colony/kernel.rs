@@ -6,6 +6,10 @@
 //! [`Float`] is the same algorithm in `f32`, the reference it is measured against. Both
 //! read the same integer η and distance tables from the grid, so they differ only in the
 //! arithmetic of weights, draws, pheromone updates and length sums.
+//!
+//! On a [`crate::grid::Heuristic::Detour`] grid the weight is `τ·2^(−x/64)` for a log-domain
+//! code `x` ([`Kernel::detour_weight`]): [`Fixed`] multiplies τ by one of 64 Q16 fractions and
+//! shifts right by `x/64`; [`Float`] does the same with an `f32` table and `scalbnf`.
 
 use super::config::ColonyConfig;
 use crate::grid::Offsets;
@@ -57,6 +61,10 @@ pub trait Kernel {
     fn tau0(c: &Self::Consts) -> Self::Tau;
     /// Improved weight τ·η·f (α = β = 1), `eta` and `factor` in Q16.
     fn weight(tau: Self::Tau, eta: u16, factor: u16) -> Self::Weight;
+    /// Detour weight τ·2^(−x/64) ([`crate::grid::Heuristic::Detour`]); `x` already holds
+    /// the factor β of a β ≠ 1 configuration. Never 0 in [`Fixed`] (at least 1, as the Q16
+    /// tables' floor), so that every feasible candidate stays drawable.
+    fn detour_weight(tau: Self::Tau, x: u32) -> Self::Weight;
     /// Classic weight τ·(η·f)^β.
     fn classic_weight(c: &Self::Consts, tau: Self::Tau, eta: u16, factor: u16) -> Self::Weight;
     /// Running sum of weights.
@@ -88,6 +96,27 @@ pub enum Fixed {}
 pub enum Float {}
 
 const ONE_Q16: u32 = 1 << 16;
+
+/// `2^(−k/64)` in Q16 for k = 0..63 (`round(65536·2^(−k/64))`): the fractional part of a
+/// log-domain weight code.
+const EXP2_FRAC_Q16: [u32; 64] = [
+    65536, 64830, 64132, 63441, 62757, 62081, 61413, 60751, 60097, 59449, 58809, 58176, 57549,
+    56929, 56316, 55709, 55109, 54515, 53928, 53347, 52773, 52204, 51642, 51085, 50535, 49991,
+    49452, 48920, 48393, 47871, 47356, 46846, 46341, 45842, 45348, 44859, 44376, 43898, 43425,
+    42958, 42495, 42037, 41584, 41136, 40693, 40255, 39821, 39392, 38968, 38548, 38133, 37722,
+    37316, 36914, 36516, 36123, 35734, 35349, 34968, 34591, 34219, 33850, 33486, 33125,
+];
+
+/// The same fractions in `f32` (the Q16 values / 65536, so both kernels weigh alike).
+const EXP2_FRAC_F32: [f32; 64] = {
+    let mut t = [0.0f32; 64];
+    let mut k = 0;
+    while k < 64 {
+        t[k] = EXP2_FRAC_Q16[k] as f32 * (1.0 / 65536.0);
+        k += 1;
+    }
+    t
+};
 
 fn q16(x: f64) -> u32 {
     libm::round(x.clamp(0.0, 1.0) * f64::from(ONE_Q16)) as u32
@@ -158,6 +187,13 @@ impl Kernel for Fixed {
     #[inline(always)]
     fn weight(tau: u16, eta: u16, factor: u16) -> u64 {
         u64::from(u32::from(tau) * u32::from(eta)) * u64::from(factor)
+    }
+
+    #[inline(always)]
+    fn detour_weight(tau: u16, x: u32) -> u64 {
+        let frac = EXP2_FRAC_Q16.get((x & 63) as usize).copied().unwrap_or(0);
+        let w = (u64::from(tau) * u64::from(frac)) >> (x >> 6).min(63);
+        w.max(1)
     }
 
     #[inline(always)]
@@ -273,6 +309,12 @@ impl Kernel for Float {
     #[inline(always)]
     fn weight(tau: f32, eta: u16, factor: u16) -> f32 {
         tau * f32::from(eta) * f32::from(factor)
+    }
+
+    #[inline(always)]
+    fn detour_weight(tau: f32, x: u32) -> f32 {
+        let frac = EXP2_FRAC_F32.get((x & 63) as usize).copied().unwrap_or(0.0);
+        libm::scalbnf(tau * frac, -((x >> 6).min(255) as i32))
     }
 
     #[inline(always)]

@@ -12,6 +12,8 @@
 
 mod config;
 mod kernel;
+#[cfg(test)]
+mod tuned_tests;
 mod walk;
 
 pub use config::{Algorithm, ColonyConfig, ConfigError, Preset};
@@ -114,6 +116,7 @@ pub struct Colony<K: Kernel, const P: usize, const N: usize, const A: usize, con
     config: ColonyConfig,
     consts: K::Consts,
     literal: bool,
+    heuristic: Heuristic,
     consts_beta_one: bool,
     q0_threshold: u64,
     rng: Option<Xoshiro128PlusPlus>,
@@ -142,6 +145,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             config: ColonyConfig::classic(),
             consts: K::CONSTS_ZERO,
             literal: false,
+            heuristic: Heuristic::Ratio,
             consts_beta_one: true,
             q0_threshold: 0,
             rng: None,
@@ -187,6 +191,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         self.moves = moves;
         self.points = frame.len();
         self.literal = grid.heuristic() == Heuristic::Product;
+        self.heuristic = grid.heuristic();
         self.consts_beta_one = config.beta == 1;
         self.q0_threshold = libm::round(config.q0 * 4_294_967_296.0) as u64;
         self.rng = Some(Xoshiro128PlusPlus::seed_from_u64(seed));

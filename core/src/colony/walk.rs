@@ -4,11 +4,16 @@
 //! integer tables (τ of the target, η of the target, the offset's distance factor),
 //! pick one (greedy argmax with probability q0, else roulette wheel), add the offset's
 //! length, apply the local update. No floating point in the [`super::Fixed`] kernel, no
-//! square roots in either. Every loop is bounded: moves by the plane count, candidates by
-//! the mask's popcount (at most [`MAX_OFFSETS`]).
+//! square roots or divisions in either. Every loop is bounded: moves by the plane count,
+//! candidates by the mask's popcount (at most [`MAX_OFFSETS`]).
+//!
+//! On a [`Heuristic::Detour`] grid the candidate's weight is τ·2^(−x/64), where
+//! `x = (d(o) + c(t) − c(here)) mod 2^16 + DETOUR_BIAS` from the log-domain codes of the
+//! offset and of the target and current points: the same τ·η, divided by a factor that is
+//! common to all candidates of the decision (so eqs. 9–10 pick exactly as with τ·η).
 
 use super::{Algorithm, Colony, ColonyError, Kernel};
-use crate::grid::{Grid, MAX_OFFSETS};
+use crate::grid::{DETOUR_CODE_PER_HALVING, Grid, Heuristic, MAX_OFFSETS};
 use rand_core::Rng;
 
 impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
@@ -68,6 +73,30 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         self.tau.get(g as usize).copied().unwrap_or(K::TAU_ZERO)
     }
 
+    /// The log-domain weight code of moving from `at` by `o` to `t` on a
+    /// [`Heuristic::Detour`] grid, times β.
+    #[inline]
+    fn detour_x<const L: usize, const W: usize>(
+        &self,
+        grid: &Grid<P, L, W>,
+        here: u16,
+        t: u32,
+        o: usize,
+    ) -> u32 {
+        let rel = grid
+            .offsets()
+            .detour(o)
+            .wrapping_add(grid.eta(t))
+            .wrapping_sub(here) as i16;
+        // Not negative on a consistent bound (see DETOUR_BIAS); clamped if it were.
+        let x = (i32::from(rel) + DETOUR_BIAS).max(0) as u32;
+        if self.consts_beta_one {
+            x
+        } else {
+            x.wrapping_mul(u32::from(self.config.beta))
+        }
+    }
+
     #[inline]
     fn factor<const L: usize, const W: usize>(&self, grid: &Grid<P, L, W>, o: usize) -> u16 {
         if self.literal {
@@ -86,6 +115,19 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         at: u32,
         mask: u64,
     ) -> usize {
+        let greedy = u64::from(rng.next_u32()) < self.q0_threshold;
+        if self.heuristic == Heuristic::Detour {
+            let here = grid.eta(at);
+            let weigh = |o: usize| {
+                let t = grid.target(at, o);
+                K::detour_weight(self.tau_at(t), self.detour_x(grid, here, t, o))
+            };
+            return if greedy {
+                argmax::<K>(mask, weigh)
+            } else {
+                roulette::<K, R>(mask, rng, weigh)
+            };
+        }
         let weigh = |o: usize| {
             let t = grid.target(at, o);
             if self.consts_beta_one {
@@ -99,7 +141,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
                 )
             }
         };
-        if u64::from(rng.next_u32()) < self.q0_threshold {
+        if greedy {
             argmax::<K>(mask, weigh)
         } else {
             roulette::<K, R>(mask, rng, weigh)
@@ -114,6 +156,13 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         at: u32,
         mask: u64,
     ) -> usize {
+        if self.heuristic == Heuristic::Detour {
+            let here = grid.eta(at);
+            return roulette::<K, R>(mask, rng, |o| {
+                let t = grid.target(at, o);
+                K::detour_weight(self.tau_at(t), self.detour_x(grid, here, t, o))
+            });
+        }
         roulette::<K, R>(mask, rng, |o| {
             let t = grid.target(at, o);
             K::classic_weight(
@@ -125,6 +174,13 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         })
     }
 }
+
+/// Added to every detour code difference so that it is never negative: the difference is
+/// `λ·(D + Q*(t) − Q*(here)) + ln S(here) − ln S(t)` in code units, where the first term is
+/// at least 0 (the lower bound is consistent) and the second at least `ln S(here) >=
+/// −ln(MAX_OFFSETS)` ≈ −5.8 halvings, plus at most 3 units of rounding. The bias, 6 halvings,
+/// only scales all weights of a decision alike (by 2^(−6), far above the weight floor).
+const DETOUR_BIAS: i32 = 6 * DETOUR_CODE_PER_HALVING as i32;
 
 /// The set offset with the largest weight; ties go to the lowest offset.
 #[inline]

@@ -11,17 +11,20 @@
 //!   of the point in a live-point bitmap; this halves the memory of the paper scene;
 //! - **η** (`u16`, one per grid point, 0 = not live): the point-dependent part of the
 //!   heuristic, S/Q for the default η = S/(D·Q) or S·Q for the paper's literal H = D·S·Q,
-//!   normalised to Q16. The distance part D lives in the per-offset [`Offsets`] tables.
+//!   normalised to Q16; for [`Heuristic::Detour`], a log-domain code of S·e^(−λ·Q*).
+//!   The distance part D lives in the per-offset [`Offsets`] tables.
 //!
 //! Capacities are const generics: `P` grid points, `L` live points, `W = ⌈P/32⌉` bitmap
 //! words (checked at compile time). A scene that does not fit is a [`GridError`].
 
 mod build;
+#[cfg(test)]
+mod detour_tests;
 mod offsets;
 
 pub(crate) use offsets::quantize_ratio;
 
-pub use offsets::{LENGTH_FRAC_BITS, MAX_OFFSETS, Offsets};
+pub use offsets::{DETOUR_CODE_PER_HALVING, LENGTH_FRAC_BITS, MAX_OFFSETS, Offsets, detour_code};
 
 use crate::frame::{Frame, GridCoord};
 use crate::geometry::Vec3;
@@ -36,7 +39,34 @@ pub enum Heuristic {
     Ratio,
     /// The paper's literal H = D·S·Q, kept so both can be measured.
     Product,
+    /// η = S · e^(−λ·(D + Q*)/h0), the project's lookahead heuristic (the tuned preset's):
+    /// `D` the move length, `Q*` the window-aware lower bound of the remaining length from the
+    /// candidate ([`Grid::lower_bound_to_goal`]: a lower bound of the shortest sequence of window moves
+    /// to the goal, obstacles ignored, so it never overestimates), `h0` the plane spacing and `λ` the
+    /// sharpness ([`DETOUR_LAMBDA`] unless built with [`Grid::build_detour`]).
+    ///
+    /// Why: the ratio S/(D·Q) compares a move's length with the *product* of lengths, so a
+    /// straight move beats a diagonal one by √2 while Q barely differs between neighbours; ants
+    /// go straight and pay with steep moves near the goal. `D + Q*` is the estimated length of
+    /// the whole remaining path through the candidate, so candidates are compared by the detour
+    /// they cost. Since `e^(−λ·D/h0)·e^(−λ·Q*/h0)` factors into an offset part and a point part,
+    /// the tables keep their shape: the η table holds `c(p) = code(λ·Q*(p)/h0 − ln S(p))` and
+    /// [`Offsets::detour`] holds `code(λ·D(o)/h0)`, with [`detour_code`]'s log-domain units
+    /// (1/64 halving, wrapping). The colony weighs `τ · 2^(−x/64)` with
+    /// `x = d(o) + c(t) − c(here) + bias`: exactly τ·η up to a factor common to all candidates
+    /// of one decision, with no dynamic-range limit (the relevant points of a plane can be
+    /// e^40 apart, which no Q16 table holds), in integers (a 64-entry table and a shift).
+    Detour,
 }
+
+/// Default sharpness λ of [`Heuristic::Detour`], in e-folds of weight per plane step of extra
+/// length: a move that adds 1/3 step to the estimated path length weighs e^(−1) ≈ 0.37 as
+/// much. On the paper scene every λ from 2 to 8 gives the optimum in 100 of 100 runs with the
+/// tuned preset; 3 is the middle of that range in log scale (`examples/tune.rs`).
+pub const DETOUR_LAMBDA: f64 = 3.0;
+
+/// Largest accepted λ for [`Grid::build_detour`].
+pub const DETOUR_LAMBDA_MAX: f64 = 16.0;
 
 /// Why a grid could not be built.
 #[non_exhaustive]
@@ -58,6 +88,8 @@ pub enum GridError {
     },
     /// The scene's frame could not be made.
     Scene(SceneError),
+    /// The [`Heuristic::Detour`] sharpness is not in (0, [`DETOUR_LAMBDA_MAX`]].
+    Lambda,
 }
 
 impl fmt::Display for GridError {
@@ -72,6 +104,7 @@ impl fmt::Display for GridError {
                 "grid too large: {needed} live points, capacity {capacity}"
             ),
             GridError::Scene(e) => write!(f, "{e}"),
+            GridError::Lambda => write!(f, "detour sharpness must be in (0, {DETOUR_LAMBDA_MAX}]"),
         }
     }
 }
@@ -96,6 +129,7 @@ pub struct GridStats {
 pub struct Grid<const P: usize, const L: usize, const W: usize> {
     frame: Option<Frame>,
     heuristic: Heuristic,
+    lambda: f64,
     offsets: Offsets,
     live_bits: [u32; W],
     live_rank: [u32; W],
@@ -117,6 +151,7 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
         Grid {
             frame: None,
             heuristic: Heuristic::Ratio,
+            lambda: 0.0,
             offsets: Offsets::new(),
             live_bits: [0; W],
             live_rank: [0; W],
@@ -145,6 +180,23 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
     /// The heuristic the η table holds.
     pub fn heuristic(&self) -> Heuristic {
         self.heuristic
+    }
+
+    /// The sharpness λ of a [`Heuristic::Detour`] grid (`None` for the other heuristics).
+    pub fn detour_lambda(&self) -> Option<f64> {
+        (self.heuristic == Heuristic::Detour).then_some(self.lambda)
+    }
+
+    /// The window-aware lower bound `Q*` of the remaining length from point `g` to the goal
+    /// that [`Heuristic::Detour`] uses (any heuristic; 0 before a build). Build-time code:
+    /// `f64` and square roots, not for a hot loop.
+    pub fn lower_bound_to_goal(&self, g: u32) -> f64 {
+        match self.frame {
+            Some(f) => {
+                build::remaining_lower_bound(&self.offsets, &f, f.coord(g), f.coord(self.goal()))
+            }
+            None => 0.0,
+        }
     }
 
     /// Counts from the last build.
@@ -189,7 +241,9 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
         self.eta(g) != 0
     }
 
-    /// The η entry of point `g` (Q16; 0 when the point is not live).
+    /// The η entry of point `g` (0 when the point is not live): Q16 for
+    /// [`Heuristic::Ratio`] and [`Heuristic::Product`], the log-domain code of
+    /// [`Heuristic::Detour`] otherwise.
     #[inline]
     pub fn eta(&self, g: u32) -> u16 {
         self.eta.get(g as usize).copied().unwrap_or(0)

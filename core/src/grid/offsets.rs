@@ -2,7 +2,8 @@
 //!
 //! A move's length depends only on its offset `(dj, dk)`, never on where it starts, so
 //! lengths (exact `f64`, `f32`, and fixed point) and the distance part of the heuristic are
-//! tables of at most [`MAX_OFFSETS`] entries. This is what keeps square roots out of the
+//! tables of at most [`MAX_OFFSETS`] entries (for [`super::Heuristic::Detour`], the move's
+//! length as a log-domain code, see [`Offsets::detour`]). This is what keeps square roots out of the
 //! colony's hot loop.
 
 use crate::frame::Frame;
@@ -25,6 +26,7 @@ pub struct Offsets {
     fixed: [u64; MAX_OFFSETS],
     inv_len: [u16; MAX_OFFSETS],
     len_ratio: [u16; MAX_OFFSETS],
+    detour: [u16; MAX_OFFSETS],
     d_max: f64,
 }
 
@@ -41,6 +43,7 @@ impl Offsets {
             fixed: [0; MAX_OFFSETS],
             inv_len: [0; MAX_OFFSETS],
             len_ratio: [0; MAX_OFFSETS],
+            detour: [0; MAX_OFFSETS],
             d_max: 1.0,
         }
     }
@@ -136,6 +139,26 @@ impl Offsets {
         self.len_ratio.get(o).copied().unwrap_or(0)
     }
 
+    /// Fills the [`Offsets::detour`] table for sharpness `lambda` (e-folds per plane step
+    /// `h0`); all zero when `lambda` is `None`.
+    pub(crate) fn set_detour(&mut self, lambda: Option<f64>, h0: f64) {
+        for o in 0..self.count() {
+            let code = match lambda {
+                Some(l) => detour_code(l * self.exact(o) / h0),
+                None => 0,
+            };
+            set(&mut self.detour, o, code);
+        }
+    }
+
+    /// For [`super::Heuristic::Detour`] grids: the move length `D(o)` as a log-domain code,
+    /// `round(λ·D(o)/h0 · 64/ln 2)` (see [`detour_code`]), so that `2^(−code/64)` is
+    /// `e^(−λ·D/h0)`. 0 on other grids.
+    #[inline]
+    pub fn detour(&self, o: usize) -> u16 {
+        self.detour.get(o).copied().unwrap_or(0)
+    }
+
     /// Converts a fixed-point length back to world units.
     pub fn fixed_to_world(&self, len: u64) -> f64 {
         libm::ldexp(len as f64, -(LENGTH_FRAC_BITS as i32)) * self.d_max
@@ -168,6 +191,24 @@ pub(crate) fn quantize_ratio(x: f64) -> u16 {
     } else {
         1
     }
+}
+
+/// Units of a log-domain weight code per halving of the weight: a code `c` stands for the
+/// factor `2^(−c/64)`.
+pub const DETOUR_CODE_PER_HALVING: u32 = 64;
+
+/// The log-domain code of the factor `e^(−x)` (`x >= 0` e-folds): `round(x·64/ln 2)`, modulo
+/// 2^16 (the colony only ever takes differences of nearby codes, in wrapping arithmetic), and
+/// never 0, so that 0 keeps meaning "not live" in the η table (the bump is 1/64 halving).
+pub fn detour_code(x: f64) -> u16 {
+    let v =
+        libm::round(x.max(0.0) * (f64::from(DETOUR_CODE_PER_HALVING) / core::f64::consts::LN_2));
+    let c = if v.is_finite() && v < 1.8e19 {
+        (v as u64 & 0xFFFF) as u16
+    } else {
+        0
+    };
+    c.max(1)
 }
 
 fn set<T: Copy>(arr: &mut [T], i: usize, v: T) {
