@@ -9,7 +9,7 @@
 //!
 //! On a [`crate::grid::Heuristic::Detour`] grid the weight is `τ·2^(−x/64)` for a log-domain
 //! code `x` ([`Kernel::detour_weight`]): [`Fixed`] multiplies τ by one of 64 Q16 fractions and
-//! shifts right by `x/64`; [`Float`] does the same with an `f32` table and `scalbnf`.
+//! shifts right by `x/64`; [`Float`] does the same in `f32` with `scalbnf`.
 
 use super::config::ColonyConfig;
 use crate::grid::Offsets;
@@ -106,17 +106,6 @@ const EXP2_FRAC_Q16: [u32; 64] = [
     42958, 42495, 42037, 41584, 41136, 40693, 40255, 39821, 39392, 38968, 38548, 38133, 37722,
     37316, 36914, 36516, 36123, 35734, 35349, 34968, 34591, 34219, 33850, 33486, 33125,
 ];
-
-/// The same fractions in `f32` (the Q16 values / 65536, so both kernels weigh alike).
-const EXP2_FRAC_F32: [f32; 64] = {
-    let mut t = [0.0f32; 64];
-    let mut k = 0;
-    while k < 64 {
-        t[k] = EXP2_FRAC_Q16[k] as f32 * (1.0 / 65536.0);
-        k += 1;
-    }
-    t
-};
 
 fn q16(x: f64) -> u32 {
     libm::round(x.clamp(0.0, 1.0) * f64::from(ONE_Q16)) as u32
@@ -313,8 +302,9 @@ impl Kernel for Float {
 
     #[inline(always)]
     fn detour_weight(tau: f32, x: u32) -> f32 {
-        let frac = EXP2_FRAC_F32.get((x & 63) as usize).copied().unwrap_or(0.0);
-        libm::scalbnf(tau * frac, -((x >> 6).min(255) as i32))
+        // The same Q16 fractions as the fixed kernel, so both weigh alike (exact in f32).
+        let frac = EXP2_FRAC_Q16.get((x & 63) as usize).copied().unwrap_or(0) as f32;
+        libm::scalbnf(tau * frac * (1.0 / 65536.0), -((x >> 6).min(255) as i32))
     }
 
     #[inline(always)]
