@@ -8,6 +8,7 @@
 //!   algo=improved|classic   preset=tuned|paper   kernel=fixed|f32
 //!   heuristic=ratio|product|detour   lambda=3.0 (detour sharpness)
 //!   ants= iterations= q0= decay= rho= tau0= tau_min= beta= runs=100
+//!   memory=1 (print the paper-scene planner's RAM: grid + fixed colony, and stop)
 //! ```
 //!
 //! Unset keys keep the preset's values (improved) or the standard ones (classic); the grid
@@ -137,6 +138,12 @@ fn run() -> Result<(), String> {
             "tau0" => cfg.tau0_ratio = *x,
             "tau_min" => cfg.tau_min_ratio = *x,
             "beta" => cfg.beta = *x as u8,
+            "memory" => println!(
+                "memory: grid {} B, fixed colony {} B, total {} B",
+                SmallGrid::memory_bytes(),
+                Col::<Fixed>::memory_bytes(),
+                SmallGrid::memory_bytes() + Col::<Fixed>::memory_bytes()
+            ),
             _ => return Err(format!("unknown key {k}")),
         }
     }
@@ -158,6 +165,9 @@ fn run() -> Result<(), String> {
         "f32" => bench::<Float>(&grid, &cfg, runs, opt)?,
         _ => bench::<Fixed>(&grid, &cfg, runs, opt)?,
     };
+    if overrides.iter().any(|(k, _)| k == "memory") {
+        return Ok(());
+    }
     let label: Vec<String> = std::env::args().skip(1).collect();
     println!(
         "{:<58} mean {:.4} ({:+.2}%) best {:.4} worst {:.4} optimal {:>3.0}% it1 {:.3} found@ {:>5.1} {:.2} ms/run",
