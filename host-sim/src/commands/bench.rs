@@ -43,7 +43,8 @@ impl BenchArgs {
 pub fn run(a: &BenchArgs) -> Result<Report, CliError> {
     let mut file = SceneFile::load(&a.scene)?;
     a.colony.apply(&mut file);
-    let p = Prepared::new(file, a.colony.heuristic)?;
+    let heuristic = a.colony.heuristic_for(&file);
+    let p = Prepared::new(file, heuristic)?;
     let optimal = timed_optimum(&p)?;
     let bar = progress(a, 2 * a.runs);
     let mut rows = Vec::new();
@@ -123,15 +124,17 @@ fn report(a: &BenchArgs, p: &Prepared, opt: &Outcome, rows: &[(Method, Summary)]
         "grid_build_ms": p.build_ms,
         "kernel": a.colony.kernel.name(),
         "preset": p.file.preset.name(),
+        "heuristic": p.heuristic.name(),
         "threads": rayon::current_num_threads(),
     });
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "scene {}: {} points ({} live), grid built in {:.1} ms; {} runs per colony (seeds 1..={}), {} kernel, improved preset {}",
+        "scene {}: {} points ({} live), {} grid built in {:.1} ms; {} runs per colony (seeds 1..={}), {} kernel, improved preset {}",
         p.file.name,
         p.stats.points,
         p.stats.live,
+        p.heuristic.name(),
         p.build_ms,
         a.runs,
         a.runs,

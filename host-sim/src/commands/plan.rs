@@ -41,7 +41,8 @@ pub fn run(a: &PlanArgs) -> Result<Report, CliError> {
     let mut file = SceneFile::load(&a.scene)?;
     a.colony.apply(&mut file);
     let seed = a.seed.unwrap_or(file.seed);
-    let prepared = Prepared::new(file, a.colony.heuristic)?;
+    let heuristic = a.colony.heuristic_for(&file);
+    let prepared = Prepared::new(file, heuristic)?;
     let req = Request {
         method: a.algorithm,
         config: config_for(&prepared.file, a.algorithm),
@@ -63,6 +64,7 @@ pub fn run(a: &PlanArgs) -> Result<Report, CliError> {
         "hash": out.hash_hex(),
         "kernel": if is_colony { a.colony.kernel.name() } else { "f64" },
         "preset": if a.algorithm == Method::Improved { prepared.file.preset.name() } else { "-" },
+        "heuristic": prepared.heuristic.name(),
         "grid_points": prepared.stats.points,
         "live_points": prepared.stats.live,
         "elapsed_ms": out.millis,
@@ -77,8 +79,9 @@ pub fn run(a: &PlanArgs) -> Result<Report, CliError> {
     );
     let detail = match a.algorithm {
         Method::Improved => format!(
-            "preset {}, {} kernel, seed {seed}",
+            "preset {}, {} heuristic, {} kernel, seed {seed}",
             prepared.file.preset.name(),
+            prepared.heuristic.name(),
             a.colony.kernel.name()
         ),
         Method::Classic => format!("{} kernel, seed {seed}", a.colony.kernel.name()),

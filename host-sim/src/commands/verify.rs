@@ -2,14 +2,15 @@
 //!
 //! Every scene under `--scenes`, every planner (improved with both presets, classic,
 //! optimal), both colony kernels and seeds 1..=N run twice; the two runs must agree bit
-//! for bit. Then each result is compared with `--golden/<scene>.txt`, one line per run:
-//! `<method> <kernel> <preset> <seed> <length> <hash>`. `--bless` writes those files from
+//! for bit. Each preset runs on its own grid (paper: ratio heuristic, tuned: detour), the
+//! classic colony on both. Then each result is compared with `--golden/<scene>.txt`, one
+//! line per run: `<heuristic> <method> <kernel> <preset> <seed> <length> <hash>`. `--bless` writes those files from
 //! the code's own output, so a change of behaviour shows up as a diff in review.
 
 use crate::cli::CommonFlags;
 use crate::error::CliError;
 use crate::output::{Mode, Report};
-use crate::planner::{HeuristicChoice, KernelChoice, Method, Prepared, Request, run as run_plan};
+use crate::planner::{KernelChoice, Method, Prepared, Request, run as run_plan};
 use crate::scene_file::SceneFile;
 use rayon::prelude::*;
 use serde_json::json;
@@ -59,9 +60,14 @@ pub fn run(a: &VerifyArgs) -> Result<Report, CliError> {
     let mut text = String::new();
     let mut summary = Vec::new();
     for path in &scenes {
-        let p = Prepared::new(SceneFile::load(path)?, HeuristicChoice::Ratio)?;
-        let lines = golden_lines(&p, a.seeds)?;
-        let golden = a.golden.join(format!("{}.txt", p.file.name));
+        let mut lines = Vec::new();
+        let mut name = String::new();
+        for preset in [Preset::Paper, Preset::Tuned] {
+            let p = Prepared::new(SceneFile::load(path)?, preset.heuristic().into())?;
+            lines.extend(golden_lines(&p, preset, a.seeds)?);
+            name.clone_from(&p.file.name);
+        }
+        let golden = a.golden.join(format!("{name}.txt"));
         let status = if a.bless {
             write_golden(&golden, &lines)?;
             "blessed"
@@ -75,7 +81,7 @@ pub fn run(a: &VerifyArgs) -> Result<Report, CliError> {
             golden.display(),
             lines.len()
         );
-        summary.push(json!({ "scene": p.file.name, "runs": lines.len(), "status": status }));
+        summary.push(json!({ "scene": name, "runs": lines.len(), "status": status }));
     }
     Ok(Report {
         json: json!({ "scenes": summary, "seeds": a.seeds }),
@@ -100,19 +106,16 @@ fn scene_files(dir: &Path) -> Result<Vec<PathBuf>, CliError> {
     Ok(out)
 }
 
-fn cases(seeds: u64) -> Vec<Case> {
+/// The runs on the grid of `preset`: the optimum, then both colonies in both kernels.
+fn cases(preset: Preset, seeds: u64) -> Vec<Case> {
     let mut v = vec![Case {
         method: Method::Optimal,
         kernel: KernelChoice::Fixed,
-        preset: Preset::Tuned,
+        preset,
         seed: 0,
     }];
     for kernel in [KernelChoice::Fixed, KernelChoice::F32] {
-        for (method, preset) in [
-            (Method::Improved, Preset::Tuned),
-            (Method::Improved, Preset::Paper),
-            (Method::Classic, Preset::Tuned),
-        ] {
+        for method in [Method::Improved, Method::Classic] {
             for seed in 1..=seeds {
                 v.push(Case {
                     method,
@@ -127,8 +130,8 @@ fn cases(seeds: u64) -> Vec<Case> {
 }
 
 /// Runs every case twice, checks the pair is identical, returns the golden lines in order.
-fn golden_lines(p: &Prepared, seeds: u64) -> Result<Vec<String>, CliError> {
-    cases(seeds)
+fn golden_lines(p: &Prepared, preset: Preset, seeds: u64) -> Result<Vec<String>, CliError> {
+    cases(preset, seeds)
         .into_par_iter()
         .map(|c| {
             let config = match c.method {
@@ -148,7 +151,8 @@ fn golden_lines(p: &Prepared, seeds: u64) -> Result<Vec<String>, CliError> {
                 "-"
             };
             let line = format!(
-                "{} {} {preset} {} {:.17e} {}",
+                "{} {} {} {preset} {} {:.17e} {}",
+                p.heuristic.name(),
                 c.method.name(),
                 c.kernel.name(),
                 c.seed,
@@ -172,7 +176,7 @@ fn write_golden(path: &Path, lines: &[String]) -> Result<(), CliError> {
             .map_err(|e| CliError::input(format!("{}: {e}", dir.display())))?;
     }
     let body = format!(
-        "# golden results: method kernel preset seed length hash (written by host-sim verify --bless)\n{}\n",
+        "# golden results: heuristic method kernel preset seed length hash (written by host-sim verify --bless)\n{}\n",
         lines.join("\n")
     );
     std::fs::write(path, body).map_err(|e| CliError::input(format!("{}: {e}", path.display())))
