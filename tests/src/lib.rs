@@ -656,6 +656,11 @@ impl Answer {
 }
 
 impl Graph {
+    /// Index of a lattice node (nodes are sorted by plane, row, column).
+    pub fn node(&self, n: Node) -> Option<usize> {
+        self.nodes.binary_search(&n).ok()
+    }
+
     /// Plane sweep from the start: shortest distance to the goal (the grid optimum).
     /// The start (and goal) must themselves be clearly free; a move's verdict covers its
     /// closed segment, so the end points are included.
