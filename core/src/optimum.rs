@@ -117,3 +117,68 @@ impl<const L: usize> Default for GridOptimum<L> {
         Self::new()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Heuristic;
+    use crate::reference::{SmallGrid, SmallOptimum, SmallPath};
+    use crate::scene::{MainAxis, Scene, SceneParams};
+
+    extern crate std;
+    use std::boxed::Box;
+
+    fn open_scene(start: [f64; 3], goal: [f64; 3]) -> Box<SmallGrid> {
+        let p = SceneParams {
+            main_axis: MainAxis::X,
+            bounds_min: [0.0; 3],
+            bounds_max: [6.0, 4.0, 4.0],
+            spacing: [1.0; 3],
+            window: [1, 1],
+            clearance: 0.0,
+            start,
+            goal,
+        };
+        let mut g = Box::new(SmallGrid::new());
+        g.build(&Scene::<1>::new_checked(p, &[]).unwrap(), Heuristic::Ratio)
+            .unwrap();
+        g
+    }
+
+    #[test]
+    fn open_space_optimum_is_straight_or_shortest_staircase() {
+        let mut dp = Box::new(SmallOptimum::new());
+        let g = open_scene([0., 2., 2.], [6., 2., 2.]);
+        let p: SmallPath = dp.solve(&g).unwrap();
+        assert_eq!(p.length(), 6.0);
+        // Gaining 2 rows and 1 column over 6 moves (window 1): one (1,1,1) move, one (1,1,0)
+        // and four straight, sqrt 3 + sqrt 2 + 4 = 7.146, beats 2·sqrt 2 + sqrt 2 + 3 = 7.243.
+        let g = open_scene([0., 0., 0.], [6., 2., 1.]);
+        let p: SmallPath = dp.solve(&g).unwrap();
+        let want = 3.0_f64.sqrt() + 2.0_f64.sqrt() + 4.0;
+        assert!((p.length() - want).abs() < 1e-12, "{}", p.length());
+    }
+
+    #[test]
+    fn scratch_is_reusable_across_grids() {
+        let mut dp = Box::new(SmallOptimum::new());
+        let a = open_scene([0., 0., 0.], [6., 3., 3.]);
+        let b = open_scene([0., 2., 2.], [6., 2., 2.]);
+        let first: SmallPath = dp.solve(&a).unwrap();
+        let _: SmallPath = dp.solve(&b).unwrap();
+        let again: SmallPath = dp.solve(&a).unwrap();
+        assert_eq!(first, again);
+        assert_eq!(first.length(), 6.0 * 1.0 + 3.0 * (3.0_f64.sqrt() - 1.0));
+    }
+
+    #[test]
+    fn path_capacity_is_checked() {
+        let g = open_scene([0., 0., 0.], [6., 0., 0.]);
+        let mut dp = Box::new(SmallOptimum::new());
+        assert_eq!(
+            dp.solve::<_, _, 6>(&g).err(),
+            Some(OptimumError::PathTooLong)
+        );
+        assert!(dp.solve::<_, _, 7>(&g).is_ok());
+    }
+}

@@ -79,3 +79,96 @@ pub fn exact_length<const P: usize, const L: usize, const W: usize>(
         .iter()
         .fold(0.0, |acc, &o| acc + grid.offsets().exact(usize::from(o)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Heuristic;
+    use crate::reference::{SmallGrid, SmallPath, paper_scene};
+
+    extern crate std;
+    use std::boxed::Box;
+
+    fn grid() -> Box<SmallGrid> {
+        let mut g = Box::new(SmallGrid::new());
+        g.build(&paper_scene().unwrap(), Heuristic::Ratio).unwrap();
+        g
+    }
+
+    /// A path along the grid's own feasible moves: `first` from the start, then the lowest
+    /// set bit each time (live points always have one).
+    fn greedy(g: &SmallGrid, first: Option<u8>) -> std::vec::Vec<u8> {
+        let mut at = g.start();
+        let mut moves = std::vec::Vec::new();
+        while at != g.goal() {
+            let o = match (moves.is_empty(), first) {
+                (true, Some(o)) => usize::from(o),
+                _ => g.mask(at).trailing_zeros() as usize,
+            };
+            assert!(g.mask(at) & (1 << o) != 0, "infeasible move");
+            moves.push(o as u8);
+            at = g.target(at, o);
+        }
+        moves
+    }
+
+    fn lowest_moves(g: &SmallGrid) -> Option<std::vec::Vec<u8>> {
+        Some(greedy(g, None))
+    }
+
+    #[test]
+    fn from_moves_accepts_feasible_paths_and_rejects_others() {
+        let g = grid();
+        let moves = lowest_moves(&g).unwrap();
+        assert_eq!(moves.len(), 20);
+        let p = SmallPath::from_moves(&g, &moves).unwrap();
+        assert_eq!(p.points().len(), 21);
+        assert_eq!((p.points()[0], p.points()[20]), (g.start(), g.goal()));
+        let sum: f64 = moves
+            .iter()
+            .map(|&o| g.offsets().exact(usize::from(o)))
+            .sum();
+        assert_eq!(p.length(), sum);
+        // Too short: does not end at the goal.
+        assert!(SmallPath::from_moves(&g, &moves[..19]).is_none());
+        // An offset outside every mask.
+        let mut bad = moves.clone();
+        bad[0] = 63;
+        assert!(SmallPath::from_moves(&g, &bad).is_none());
+        // An infeasible offset from the start: one whose bit is clear.
+        let m = g.mask(g.start());
+        if let Some(o) = (0..g.offsets().count()).find(|o| m & (1 << o) == 0) {
+            bad[0] = o as u8;
+            assert!(SmallPath::from_moves(&g, &bad).is_none());
+        }
+        // A capacity too small for the path.
+        assert!(GridPath::<20>::from_moves(&g, &moves).is_none());
+    }
+
+    #[test]
+    fn hash_is_fnv1a_of_coordinates_then_length_bits() {
+        let g = grid();
+        let p = SmallPath::from_moves(&g, &lowest_moves(&g).unwrap()).unwrap();
+        // FNV-1a 64, written out here rather than taken from the fnv crate.
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut eat = |bytes: &[u8]| {
+            for b in bytes {
+                h ^= u64::from(*b);
+                h = h.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        };
+        for &pt in p.points() {
+            for c in g.coord(pt) {
+                eat(&c.to_le_bytes());
+            }
+        }
+        eat(&p.length().to_bits().to_le_bytes());
+        assert_eq!(p.hash(&g), h);
+        // The hash sees every point: a path that differs in its first move hashes differently.
+        let m = g.mask(g.start());
+        let second = (0..64u8).filter(|o| m & (1u64 << o) != 0).nth(1).unwrap();
+        let q = SmallPath::from_moves(&g, &greedy(&g, Some(second))).unwrap();
+        assert_ne!(q.points(), p.points());
+        assert_ne!(q.hash(&g), p.hash(&g));
+    }
+}

@@ -307,3 +307,49 @@ fn check_numbers(p: &SceneParams) -> Result<(), SceneError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::{PAPER_PARAMS, paper_scene};
+
+    #[test]
+    fn every_error_points_at_its_field() {
+        use SceneError::*;
+        let cases = [
+            (NonFinite(SceneField::Goal), SceneField::Goal),
+            (InvertedBounds, SceneField::Bounds),
+            (BadSpacing, SceneField::Spacing),
+            (EmptyWindow, SceneField::Window),
+            (WindowTooLarge, SceneField::Window),
+            (NegativeClearance, SceneField::Clearance),
+            (StartOutOfBounds, SceneField::Start),
+            (StartOffGrid, SceneField::Start),
+            (StartInObstacle(2), SceneField::Start),
+            (StartIsGoal, SceneField::Start),
+            (GoalOffGrid, SceneField::Goal),
+            (GoalInObstacle(1), SceneField::Goal),
+            (Obstacle(4, HullError::Coplanar), SceneField::Obstacle(4)),
+        ];
+        for (e, f) in cases {
+            assert_eq!(e.field(), f, "{e:?}");
+        }
+    }
+
+    #[test]
+    fn free_points_and_clear_segments_follow_the_inflated_obstacles() {
+        let s = paper_scene().unwrap();
+        assert_eq!(s.obstacles().len(), 3);
+        assert_eq!(s.params(), &PAPER_PARAMS);
+        // Centre of the first frustum's base, and 0.2 outside its inflated top (z = 4.3).
+        assert!(!s.is_free(&vec3([6.0, 6.0, 1.5])));
+        assert!(!s.is_free(&vec3([6.0, 6.0, 4.3])));
+        assert!(s.is_free(&vec3([6.0, 6.0, 4.5])));
+        // Outside the bounds is never free.
+        assert!(!s.is_free(&vec3([0.0, 4.0, 2.0])));
+        assert!(s.is_free(&vec3([1.0, 4.0, 2.0])));
+        // Over the top: clear at z = 4.5, blocked at z = 4.2.
+        assert!(s.segment_is_clear(&vec3([3.0, 6.0, 4.5]), &vec3([9.0, 6.0, 4.5])));
+        assert!(!s.segment_is_clear(&vec3([3.0, 6.0, 4.2]), &vec3([9.0, 6.0, 4.2])));
+    }
+}
