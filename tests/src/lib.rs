@@ -389,13 +389,11 @@ impl Lattice {
     /// rounded coordinates in world units.
     pub fn locate(&self, p: P3) -> ([f64; 3], f64) {
         let r = sub(p, self.origin);
-        let mut c = [0.0; 3];
-        let mut dev = 0.0_f64;
-        for a in 0..3 {
-            let x = dot(r, self.axes[a]) / self.step[a];
-            c[a] = x.round();
-            dev = dev.max((x - c[a]).abs() * self.step[a]);
-        }
+        let exact: [f64; 3] = core::array::from_fn(|a| dot(r, self.axes[a]) / self.step[a]);
+        let c = exact.map(f64::round);
+        let dev = (0..3)
+            .map(|a| (exact[a] - c[a]).abs() * self.step[a])
+            .fold(0.0, f64::max);
         (c, dev)
     }
 }
@@ -564,6 +562,13 @@ impl Checker {
         }
     }
 
+    /// Number of offset sequences [`brute_force`] enumerates: window offsets ^ moves.
+    pub fn brute_force_size(&self) -> f64 {
+        let offsets = (2.0 * f64::from(self.scene.window[0]) + 1.0)
+            * (2.0 * f64::from(self.scene.window[1]) + 1.0);
+        offsets.powi(self.lattice.last_plane as i32)
+    }
+
     /// Enumerates the whole layered graph: every in-bounds lattice point and every window
     /// move between them, each move with its verdict.
     pub fn graph(&self) -> Graph {
@@ -613,7 +618,10 @@ impl Checker {
         Graph {
             start: find(self.scene.start),
             goal: find(self.scene.goal),
-            points: nodes.iter().map(|&(i, j, k)| self.lattice.world(i, j, k)).collect(),
+            points: nodes
+                .iter()
+                .map(|&(i, j, k)| self.lattice.world(i, j, k))
+                .collect(),
             nodes,
             moves,
         }
@@ -711,14 +719,6 @@ impl Graph {
             lenient: self.shortest(true),
         }
     }
-
-    /// Number of start-to-goal move sequences brute force would enumerate (an upper bound:
-    /// the product of the out-degrees along the way is at most `degree^moves`).
-    pub fn brute_force_size(&self) -> f64 {
-        let deg = self.moves.iter().map(Vec::len).max().unwrap_or(0) as f64;
-        let moves = self.nodes.last().map_or(0, |n| n.0) as i32;
-        deg.powi(moves)
-    }
 }
 
 /// Brute force: enumerates every sequence of window offsets from the start (one per plane),
@@ -728,10 +728,7 @@ impl Graph {
 pub fn brute_force(c: &Checker) -> Answer {
     let planes = c.lattice.last_plane as usize + 1;
     let (c0, _) = c.lattice.locate(c.scene.start);
-    let (wa, wb) = (
-        i64::from(c.scene.window[0]),
-        i64::from(c.scene.window[1]),
-    );
+    let (wa, wb) = (i64::from(c.scene.window[0]), i64::from(c.scene.window[1]));
     let offsets: Vec<(i64, i64)> = (-wa..=wa)
         .flat_map(|a| (-wb..=wb).map(move |b| (a, b)))
         .collect();
@@ -842,7 +839,13 @@ mod tests {
         let h = Hull::new(&raw.obstacles[0], 0.0).unwrap();
         assert_eq!(h.faces.len(), 6);
         let cube: Vec<P3> = (0..8)
-            .map(|c| [f64::from(c & 1), f64::from((c >> 1) & 1), f64::from((c >> 2) & 1)])
+            .map(|c| {
+                [
+                    f64::from(c & 1),
+                    f64::from((c >> 1) & 1),
+                    f64::from((c >> 2) & 1),
+                ]
+            })
             .collect();
         let h = Hull::new(&cube, 0.5).unwrap();
         assert_eq!(h.faces.len(), 6);
@@ -866,29 +869,50 @@ mod tests {
     #[test]
     fn segment_clip_handles_touching_and_parallel_segments() {
         let cube: Vec<P3> = (0..8)
-            .map(|c| [f64::from(c & 1), f64::from((c >> 1) & 1), f64::from((c >> 2) & 1)])
+            .map(|c| {
+                [
+                    f64::from(c & 1),
+                    f64::from((c >> 1) & 1),
+                    f64::from((c >> 2) & 1),
+                ]
+            })
             .collect();
         let h = Hull::new(&cube, 0.0).unwrap();
         // Through the middle.
-        assert_eq!(h.segment([-1., 0.5, 0.5], [2., 0.5, 0.5], 1e-9), Verdict::Hit);
+        assert_eq!(
+            h.segment([-1., 0.5, 0.5], [2., 0.5, 0.5], 1e-9),
+            Verdict::Hit
+        );
         // Along a face: touching.
         assert_eq!(
             h.segment([1.0, -1., 0.5], [1.0, 2., 0.5], 1e-9),
             Verdict::Ambiguous
         );
         // Parallel, outside.
-        assert_eq!(h.segment([1.1, -1., 0.5], [1.1, 2., 0.5], 1e-9), Verdict::Clear);
+        assert_eq!(
+            h.segment([1.1, -1., 0.5], [1.1, 2., 0.5], 1e-9),
+            Verdict::Clear
+        );
         // Stops short of the cube.
-        assert_eq!(h.segment([-2., 0.5, 0.5], [-0.1, 0.5, 0.5], 1e-9), Verdict::Clear);
+        assert_eq!(
+            h.segment([-2., 0.5, 0.5], [-0.1, 0.5, 0.5], 1e-9),
+            Verdict::Clear
+        );
         // Diagonal past a corner, missing it.
-        assert_eq!(h.segment([1.2, -0.5, 0.5], [2.0, 0.3, 0.5], 1e-9), Verdict::Clear);
+        assert_eq!(
+            h.segment([1.2, -0.5, 0.5], [2.0, 0.3, 0.5], 1e-9),
+            Verdict::Clear
+        );
         // Diagonal through the edge at (1, 0): touching only.
         assert_eq!(
             h.segment([0.5, -0.5, 0.5], [1.5, 0.5, 0.5], 1e-9),
             Verdict::Ambiguous
         );
         // Diagonal cutting the corner region, both ends outside.
-        assert_eq!(h.segment([0.5, -0.4, 0.5], [1.5, 0.6, 0.5], 1e-9), Verdict::Hit);
+        assert_eq!(
+            h.segment([0.5, -0.4, 0.5], [1.5, 0.6, 0.5], 1e-9),
+            Verdict::Hit
+        );
     }
 
     #[test]
@@ -1016,7 +1040,9 @@ pub mod runs {
 
     /// Reads the outcome of a finished (or partly run) colony.
     pub fn outcome<K: Kernel>(c: &SmallColonyOf<K>, grid: &SmallGrid) -> Outcome {
-        let best = c.best().expect("a run of at least one iteration has a best path");
+        let best = c
+            .best()
+            .expect("a run of at least one iteration has a best path");
         let path: SmallPath = c
             .best_path(grid)
             .expect("the best path is a feasible grid path");

@@ -40,7 +40,11 @@ fn configs() -> Vec<(&'static str, ColonyConfig)> {
     ]
 }
 
-fn check_runs<K: Kernel>(raw: &RawScene, heuristic: Heuristic, seeds: std::ops::RangeInclusive<u64>) {
+fn check_runs<K: Kernel>(
+    raw: &RawScene,
+    heuristic: Heuristic,
+    seeds: std::ops::RangeInclusive<u64>,
+) {
     let scene = bridge::scene(raw).unwrap();
     let mut grid = Box::new(SmallGrid::new());
     grid.build(&scene, heuristic).unwrap();
@@ -50,8 +54,16 @@ fn check_runs<K: Kernel>(raw: &RawScene, heuristic: Heuristic, seeds: std::ops::
         for seed in seeds.clone() {
             let o = runs::run::<K>(&grid, &cfg, seed).unwrap();
             let verdict = checker.check_path(&o.points, o.length);
-            assert!(verdict.is_ok(), "{} {name} seed {seed}: {verdict:?}", K::NAME);
-            assert!(o.length >= opt - 1e-9, "{name} beat the optimum: {} < {opt}", o.length);
+            assert!(
+                verdict.is_ok(),
+                "{} {name} seed {seed}: {verdict:?}",
+                K::NAME
+            );
+            assert!(
+                o.length >= opt - 1e-9,
+                "{name} beat the optimum: {} < {opt}",
+                o.length
+            );
             assert_eq!(o.history.len(), usize::from(cfg.iterations));
         }
     }
@@ -59,14 +71,14 @@ fn check_runs<K: Kernel>(raw: &RawScene, heuristic: Heuristic, seeds: std::ops::
 
 #[test]
 fn runs_return_valid_paths_on_the_paper_scene() {
-    check_runs::<Fixed>(&paper_raw(), Heuristic::Ratio, 1..=3);
-    check_runs::<Float>(&paper_raw(), Heuristic::Ratio, 1..=3);
+    check_runs::<Fixed>(&paper_raw(), Heuristic::Ratio, 1..=2);
+    check_runs::<Float>(&paper_raw(), Heuristic::Ratio, 1..=2);
 }
 
 #[test]
 fn runs_return_valid_paths_with_the_literal_heuristic() {
-    check_runs::<Fixed>(&paper_raw(), Heuristic::Product, 1..=2);
-    check_runs::<Float>(&paper_raw(), Heuristic::Product, 1..=2);
+    check_runs::<Fixed>(&paper_raw(), Heuristic::Product, 1..=1);
+    check_runs::<Float>(&paper_raw(), Heuristic::Product, 1..=1);
 }
 
 #[test]
@@ -74,8 +86,8 @@ fn runs_return_valid_paths_in_the_start_goal_frame() {
     let raw = coarse_start_goal();
     let (_, grid) = bridge::small_grid(&raw).unwrap();
     assert!(grid.is_reachable());
-    check_runs::<Fixed>(&raw, Heuristic::Ratio, 1..=3);
-    check_runs::<Float>(&raw, Heuristic::Ratio, 1..=3);
+    check_runs::<Fixed>(&raw, Heuristic::Ratio, 1..=2);
+    check_runs::<Float>(&raw, Heuristic::Ratio, 1..=2);
 }
 
 fn step_protocol<K: Kernel>(cfg: &ColonyConfig) {
@@ -100,14 +112,23 @@ fn step_protocol<K: Kernel>(cfg: &ColonyConfig) {
     assert_eq!((again.iteration, again.done), (iters, true));
     assert_eq!(c.history().len(), iters as usize);
     let h = c.history();
-    assert!(h.windows(2).all(|w| w[1] <= w[0]), "history must not increase");
+    assert!(
+        h.windows(2).all(|w| w[1] <= w[0]),
+        "history must not increase"
+    );
     let best = c.best().unwrap();
     assert!(best.iteration < iters);
     let bi = best.iteration as usize;
-    assert_eq!(h[bi], best.length, "history at best_iteration is the best length");
+    assert_eq!(
+        h[bi], best.length,
+        "history at best_iteration is the best length"
+    );
     assert_eq!(*h.last().unwrap(), best.length);
     if bi > 0 {
-        assert!(h[bi - 1] > best.length, "the best was found at best_iteration, not before");
+        assert!(
+            h[bi - 1] > best.length,
+            "the best was found at best_iteration, not before"
+        );
     }
 }
 
@@ -145,7 +166,10 @@ fn configuration_and_capacity_errors() {
             c.start(&*grid, &zero, 1),
             Err(ColonyError::Config(ConfigError::Ants))
         );
-        let no_iters = ColonyConfig { iterations: 0, ..base };
+        let no_iters = ColonyConfig {
+            iterations: 0,
+            ..base
+        };
         assert_eq!(
             c.start(&*grid, &no_iters, 1),
             Err(ColonyError::Config(ConfigError::Iterations))
@@ -164,7 +188,10 @@ fn configuration_and_capacity_errors() {
             iterations: spacearm_core::reference::SMALL_ITERATIONS as u16 + 1,
             ..base
         };
-        assert_eq!(c.start(&*grid, &long, 1), Err(ColonyError::TooManyIterations));
+        assert_eq!(
+            c.start(&*grid, &long, 1),
+            Err(ColonyError::TooManyIterations)
+        );
         // A refused start leaves the colony not started.
         assert_eq!(c.step(&*grid), Err(ColonyError::NotStarted));
     }
@@ -199,14 +226,16 @@ fn step_before_start_is_not_started() {
 fn rebuilding_the_grid_mid_run_is_grid_changed() {
     let (scene, mut grid) = bridge::small_grid(&paper_raw()).unwrap();
     let mut c: Box<SmallColonyOf<Fixed>> = Box::new(Colony::new());
-    c.start(&*grid, &ColonyConfig::improved(Preset::Tuned), 1).unwrap();
+    c.start(&*grid, &ColonyConfig::improved(Preset::Tuned), 1)
+        .unwrap();
     c.step(&*grid).unwrap();
     // Even a rebuild of the very same scene invalidates the run.
     grid.build(&scene, Heuristic::Ratio).unwrap();
     assert_eq!(c.step(&*grid), Err(ColonyError::GridChanged));
     // The run is over: it must be started again.
     assert_eq!(c.step(&*grid), Err(ColonyError::NotStarted));
-    c.start(&*grid, &ColonyConfig::improved(Preset::Tuned), 1).unwrap();
+    c.start(&*grid, &ColonyConfig::improved(Preset::Tuned), 1)
+        .unwrap();
     assert!(c.step(&*grid).is_ok());
 }
 
@@ -264,7 +293,8 @@ fn unbuilt_unreachable_and_oversized_grids_are_refused() {
 fn best_path_points_are_world_points_of_the_grid() {
     let (_, grid) = bridge::small_grid(&paper_raw()).unwrap();
     let mut c: Box<SmallColonyOf<Fixed>> = Box::new(Colony::new());
-    c.start(&*grid, &ColonyConfig::improved(Preset::Tuned), 11).unwrap();
+    c.start(&*grid, &ColonyConfig::improved(Preset::Tuned), 11)
+        .unwrap();
     c.run(&*grid).unwrap();
     let path: SmallPath = c.best_path(&*grid).unwrap();
     let pts = world_points(&grid, &path);

@@ -51,10 +51,19 @@ fn corner_cutting_move_is_rejected_everywhere() {
     ]
     .to_vec();
     assert!(path.iter().all(|p| checker.point(*p) == Verdict::Clear));
-    let len: f64 = path.windows(2).map(|w| spacearm_tests::dist(w[0], w[1])).sum();
-    assert_eq!(checker.check_path(&path, len), Err(PathFault::Collision(1, 0)));
+    let len: f64 = path
+        .windows(2)
+        .map(|w| spacearm_tests::dist(w[0], w[1]))
+        .sum();
+    assert_eq!(
+        checker.check_path(&path, len),
+        Err(PathFault::Collision(1, 0))
+    );
     // The same move one row further out clears the corner.
-    assert_eq!(checker.segment([3.0, 5.0, 1.0], [4.0, 2.0, 1.0]).0, Verdict::Clear);
+    assert_eq!(
+        checker.segment([3.0, 5.0, 1.0], [4.0, 2.0, 1.0]).0,
+        Verdict::Clear
+    );
 
     // The core agrees, and the grid never offers the move.
     let (scene, grid) = bridge::small_grid(&raw).unwrap();
@@ -63,12 +72,19 @@ fn corner_cutting_move_is_rejected_everywhere() {
     let frame = grid.frame().unwrap();
     let s = frame.index([1, 6, 0]).unwrap();
     let t = frame.index([2, 3, 0]).unwrap();
-    assert!(grid.is_live(s) && grid.is_live(t), "both ends are live points");
+    assert!(
+        grid.is_live(s) && grid.is_live(t),
+        "both ends are live points"
+    );
     let o = (0..grid.offsets().count())
         .find(|&o| grid.offsets().step(o) == (-3, 0))
         .expect("offset (-3, 0) is in the window");
     assert_eq!(grid.target(s, o), t);
-    assert_eq!(grid.mask(s) & (1 << o), 0, "the corner-cutting move is not feasible");
+    assert_eq!(
+        grid.mask(s) & (1 << o),
+        0,
+        "the corner-cutting move is not feasible"
+    );
     // ...while (3,6,1) has other feasible moves, and (3,3,1) -> (4,3,1) is one.
     assert_ne!(grid.mask(s), 0);
     let via = frame.index([1, 3, 0]).unwrap();
@@ -86,7 +102,10 @@ fn corner_cut_with_and_without_clearance() {
     let mut raw = corner_scene();
     raw.clearance = 0.0;
     let checker = Checker::new(&raw).unwrap();
-    assert_eq!(checker.segment([3.0, 6.0, 1.0], [4.0, 3.0, 1.0]).0, Verdict::Clear);
+    assert_eq!(
+        checker.segment([3.0, 6.0, 1.0], [4.0, 3.0, 1.0]).0,
+        Verdict::Clear
+    );
     let scene = bridge::scene(&raw).unwrap();
     assert!(scene.segment_is_clear(&vec3([3.0, 6.0, 1.0]), &vec3([4.0, 3.0, 1.0])));
     let mut grid = Box::new(SmallGrid::new());
@@ -156,7 +175,10 @@ fn core_and_checker_agree_on_random_points_and_segments() {
         }
     }
     assert!(compared > 5000, "only {compared} comparisons");
-    assert!(hits > 500 && compared - hits > 500, "{hits} hits of {compared}");
+    assert!(
+        hits > 500 && compared - hits > 500,
+        "{hits} hits of {compared}"
+    );
 }
 
 #[test]

@@ -52,7 +52,11 @@ fn x_frame_round_trips_and_lattice() {
         assert_eq!(f.index(c), Some(g));
         assert_eq!(
             w(&grid, g),
-            [1.0 + f64::from(c[0]), f64::from(c[1]), 1.0 + f64::from(c[2])]
+            [
+                1.0 + f64::from(c[0]),
+                f64::from(c[1]),
+                1.0 + f64::from(c[2])
+            ]
         );
     }
     assert_eq!(f.index([21, 0, 0]), None);
@@ -94,14 +98,24 @@ fn start_goal_frame_is_orthonormal_right_handed_and_matches_the_checker() {
         let c = f.coord(g);
         assert_eq!(f.index(c), Some(g));
         let mine = l.world(c[0], i64::from(c[1]) - hj, i64::from(c[2]) - hk);
-        assert!(dist(w(&grid, g), mine) < 1e-9, "point {c:?}: {:?} vs {mine:?}", w(&grid, g));
+        assert!(
+            dist(w(&grid, g), mine) < 1e-9,
+            "point {c:?}: {:?} vs {mine:?}",
+            w(&grid, g)
+        );
         if !checker.in_bounds(mine) {
             outside += 1;
-            assert!(!scene.is_free(&grid.world(g)), "{c:?} is outside the bounds");
+            assert!(
+                !scene.is_free(&grid.world(g)),
+                "{c:?} is outside the bounds"
+            );
             assert!(!grid.is_live(g));
         }
     }
-    assert!(outside > 100, "the cross-section grid sticks out of the bounds ({outside})");
+    assert!(
+        outside > 100,
+        "the cross-section grid sticks out of the bounds ({outside})"
+    );
 }
 
 /// Live = forward-reachable from S and backward-reaching G over the checker's valid moves.
@@ -133,7 +147,10 @@ fn grid_matches_checker(raw: &RawScene) {
     let f = grid.frame().unwrap();
     let stats = grid.stats();
     assert_eq!(stats.points, f.len());
-    assert!(stats.live <= stats.free && stats.free <= stats.points, "{stats:?}");
+    assert!(
+        stats.live <= stats.free && stats.free <= stats.points,
+        "{stats:?}"
+    );
     assert!(stats.reachable && grid.is_reachable());
     let any_ambiguous = graph
         .moves
@@ -165,7 +182,10 @@ fn grid_matches_checker(raw: &RawScene) {
         let c = f.coord(g);
         for o in 0..offsets.count() {
             let (dj, dk) = offsets.step(o);
-            let (tj, tk) = (i64::from(c[1]) + i64::from(dj), i64::from(c[2]) + i64::from(dk));
+            let (tj, tk) = (
+                i64::from(c[1]) + i64::from(dj),
+                i64::from(c[2]) + i64::from(dk),
+            );
             let in_range = c[0] + 1 < f.dims()[0]
                 && (0..i64::from(f.dims()[1])).contains(&tj)
                 && (0..i64::from(f.dims()[2])).contains(&tk);
@@ -180,8 +200,15 @@ fn grid_matches_checker(raw: &RawScene) {
             let target_live = node_of(&grid, &checker, &graph, t).is_some_and(|n| live[n]);
             if set {
                 bits += 1;
-                assert_eq!(v, Verdict::Clear, "mask bit {o} of {c:?}: checker says {v:?}");
-                assert!(grid.is_live(t), "mask bit {o} of {c:?} leads to a dead point");
+                assert_eq!(
+                    v,
+                    Verdict::Clear,
+                    "mask bit {o} of {c:?}: checker says {v:?}"
+                );
+                assert!(
+                    grid.is_live(t),
+                    "mask bit {o} of {c:?} leads to a dead point"
+                );
             } else {
                 assert!(
                     !(v == Verdict::Clear && target_live),
@@ -252,7 +279,11 @@ fn safety(checker: &Checker, grid: &SmallGrid, g: u32) -> f64 {
             }
         }
     }
-    if num == 0 { 0.0 } else { f64::from(ok) / f64::from(num) }
+    if num == 0 {
+        0.0
+    } else {
+        f64::from(ok) / f64::from(num)
+    }
 }
 
 fn eta_matches(raw: &RawScene) {
@@ -301,7 +332,10 @@ fn eta_matches(raw: &RawScene) {
             }
             checked += 1;
         }
-        assert!(checked > 100 && unsafe_points > 10, "{checked} live, {unsafe_points} with S < 1");
+        assert!(
+            checked > 100 && unsafe_points > 10,
+            "{checked} live, {unsafe_points} with S < 1"
+        );
     }
 }
 

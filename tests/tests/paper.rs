@@ -1,8 +1,9 @@
 //! The paper scene (SPEC §1): `scenes/paper.toml` holds the same numbers as
 //! `reference::paper_scene()` and as the checker's own copy; the grid optimum is 24.4600;
-//! every improved (tuned and paper presets) and classic path for seeds 1..=100 is valid
-//! according to the independent checker, never shorter than the optimum, and has the same
-//! hash on a second run (every seed in release, every tenth in debug); the fixed-point and `f32` kernels reach the same quality (mean
+//! every improved (tuned and paper presets) and classic path for seeds 1..=100 (1..=25 in
+//! debug builds) is valid according to the independent checker, never shorter than the
+//! optimum, and has the same hash on a second run (every seed in release, every fifth in
+//! debug); the fixed-point and `f32` kernels reach the same quality (mean
 //! lengths over seeds 1..=50 within 1%).
 
 use spacearm_core::colony::{ColonyConfig, Fixed, Float, Preset};
@@ -16,7 +17,9 @@ use spacearm_tests::runs::{self, Outcome};
 use spacearm_tests::{Checker, paper_raw};
 
 fn paper_grid() -> Box<SmallGrid> {
-    bridge::small_grid(&paper_raw()).expect("paper scene builds").1
+    bridge::small_grid(&paper_raw())
+        .expect("paper scene builds")
+        .1
 }
 
 fn optimum(grid: &SmallGrid) -> SmallPath {
@@ -56,7 +59,12 @@ fn scene_file_matches_the_reference_constants() {
     let obs = doc["obstacle"].as_array().unwrap();
     assert_eq!(obs.len(), PAPER_OBSTACLES.len());
     for (o, want) in obs.iter().zip(PAPER_OBSTACLES.iter()) {
-        let v: Vec<[f64; 3]> = o["vertices"].as_array().unwrap().iter().map(triple).collect();
+        let v: Vec<[f64; 3]> = o["vertices"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(triple)
+            .collect();
         assert_eq!(v, want.to_vec());
     }
     // The checker's copy, typed in from SPEC §1, is the same scene.
@@ -64,7 +72,10 @@ fn scene_file_matches_the_reference_constants() {
     assert_eq!(bridge::params(&raw), PAPER_PARAMS);
     assert_eq!(
         raw.obstacles,
-        PAPER_OBSTACLES.iter().map(|o| o.to_vec()).collect::<Vec<_>>()
+        PAPER_OBSTACLES
+            .iter()
+            .map(|o| o.to_vec())
+            .collect::<Vec<_>>()
     );
     assert!(paper_scene().is_ok());
 }
@@ -82,52 +93,69 @@ fn grid_optimum_is_24_4600_and_valid() {
     let answer = checker.graph().answer();
     assert!(answer.is_certain(), "{answer:?}");
     let own = answer.strict.expect("reachable");
-    assert!((own - len).abs() <= 1e-12 * len, "checker {own} vs DP {len}");
+    assert!(
+        (own - len).abs() <= 1e-12 * len,
+        "checker {own} vs DP {len}"
+    );
 }
 
-/// Seeds whose run is repeated to compare hashes: all of them in release, every tenth in
-/// debug builds (a debug colony run is ~50 ms; `tests/tests/determinism.rs` covers
-/// repeatability in depth).
-const REPEAT_EVERY: u64 = if cfg!(debug_assertions) { 10 } else { 1 };
+/// Seeds checked: 1..=100 in release (the figure), 1..=25 in debug builds, where a
+/// colony run takes ~50 ms instead of ~1 ms (`cargo test --release -p spacearm-tests` runs
+/// the full set).
+const SEEDS: u64 = if cfg!(debug_assertions) { 25 } else { 100 };
 
-/// Runs seeds 1..=100 with the fixed-point kernel, checks every path, and runs the seeds
-/// selected by [`REPEAT_EVERY`] a second time.
+/// Seeds whose run is repeated to compare hashes: all of them in release, every fifth in
+/// debug builds (`tests/tests/determinism.rs` covers repeatability in depth).
+const REPEAT_EVERY: u64 = if cfg!(debug_assertions) { 5 } else { 1 };
+
+/// Runs seeds 1..=[`SEEDS`] with the fixed-point kernel, checks every path, and runs the
+/// seeds selected by [`REPEAT_EVERY`] a second time.
 fn all_seeds_valid(cfg: &ColonyConfig, name: &str) {
     let grid = paper_grid();
     let opt = optimum(&grid).length();
     let checker = Checker::new(&paper_raw()).unwrap();
     let mut lens = Vec::new();
-    for seed in 1..=100u64 {
+    for seed in 1..=SEEDS {
         let a = runs::run::<Fixed>(&grid, cfg, seed).unwrap();
         if let Err(fault) = checker.check_path(&a.points, a.length) {
             panic!("{name} seed {seed}: invalid path {fault:?}: {:?}", a.points);
         }
         assert_eq!(a.length.to_bits(), a.path_length.to_bits());
-        assert!(a.length >= opt - 1e-9, "{name} seed {seed}: {} < {opt}", a.length);
+        assert!(
+            a.length >= opt - 1e-9,
+            "{name} seed {seed}: {} < {opt}",
+            a.length
+        );
         if seed % REPEAT_EVERY == 0 {
             let b = runs::run::<Fixed>(&grid, cfg, seed).unwrap();
-            assert_eq!(a.hash, b.hash, "{name} seed {seed}: hash changed between runs");
+            assert_eq!(
+                a.hash, b.hash,
+                "{name} seed {seed}: hash changed between runs"
+            );
             assert_eq!(a.bits(), b.bits());
         }
         lens.push(a.length);
     }
     let mean = lens.iter().sum::<f64>() / lens.len() as f64;
-    let hits = lens.iter().filter(|l| (**l - opt).abs() <= 1e-9 * opt).count();
-    println!("{name}: mean {mean:.4} over 100 seeds, {hits} at the optimum {opt:.4}");
+    let hits = lens
+        .iter()
+        .filter(|l| (**l - opt).abs() <= 1e-9 * opt)
+        .count();
+    println!("{name}: mean {mean:.4} over {SEEDS} seeds, {hits} at the optimum {opt:.4}");
 }
 
 #[test]
-fn improved_tuned_paths_for_seeds_1_to_100_are_valid() {
+fn improved_tuned_paths_for_every_seed_are_valid() {
     all_seeds_valid(&ColonyConfig::improved(Preset::Tuned), "improved/tuned");
 }
 
 #[test]
-fn improved_paper_paths_for_seeds_1_to_100_are_valid() {
+fn improved_paper_paths_for_every_seed_are_valid() {
     all_seeds_valid(&ColonyConfig::improved(Preset::Paper), "improved/paper");
 }
 
 #[test]
-fn classic_paths_for_seeds_1_to_100_are_valid() {
+fn classic_paths_for_every_seed_are_valid() {
     all_seeds_valid(&ColonyConfig::classic(), "classic");
 }
 
@@ -153,5 +181,9 @@ fn fixed_and_float_kernels_reach_the_same_quality() {
         "improved/tuned over seeds 1..=50: fixed mean {fixed:.4}, f32 mean {float:.4}, optimum {opt:.4}"
     );
     let rel = (fixed - float).abs() / fixed.min(float);
-    assert!(rel <= 0.01, "fixed {fixed} vs f32 {float}: {:.3}% apart", rel * 100.0);
+    assert!(
+        rel <= 0.01,
+        "fixed {fixed} vs f32 {float}: {:.3}% apart",
+        rel * 100.0
+    );
 }

@@ -36,7 +36,8 @@ fn the_paper_scene_is_accepted() {
 #[test]
 fn non_finite_numbers_name_their_field() {
     use SceneField::*;
-    let cases: [(fn(&mut SceneParams), SceneField); 6] = [
+    type Edit = fn(&mut SceneParams);
+    let cases: [(Edit, SceneField); 6] = [
         (|p| p.bounds_min[1] = f64::NAN, Bounds),
         (|p| p.bounds_max[2] = f64::INFINITY, Bounds),
         (|p| p.spacing[0] = f64::NAN, Spacing),
@@ -68,14 +69,26 @@ fn inverted_or_flat_bounds_are_refused() {
 
 #[test]
 fn zero_or_negative_spacing_is_refused() {
-    assert_eq!(with(|p| p.spacing[1] = 0.0).err(), Some(SceneError::BadSpacing));
-    assert_eq!(with(|p| p.spacing[2] = -1.0).err(), Some(SceneError::BadSpacing));
+    assert_eq!(
+        with(|p| p.spacing[1] = 0.0).err(),
+        Some(SceneError::BadSpacing)
+    );
+    assert_eq!(
+        with(|p| p.spacing[2] = -1.0).err(),
+        Some(SceneError::BadSpacing)
+    );
 }
 
 #[test]
 fn empty_or_oversized_window_is_refused() {
-    assert_eq!(with(|p| p.window = [0, 3]).err(), Some(SceneError::EmptyWindow));
-    assert_eq!(with(|p| p.window = [3, 0]).err(), Some(SceneError::EmptyWindow));
+    assert_eq!(
+        with(|p| p.window = [0, 3]).err(),
+        Some(SceneError::EmptyWindow)
+    );
+    assert_eq!(
+        with(|p| p.window = [3, 0]).err(),
+        Some(SceneError::EmptyWindow)
+    );
     // (2·4+1)² = 81 offsets do not fit a 56-bit move mask.
     assert_eq!(
         with(|p| p.window = [4, 4]).err(),
@@ -94,11 +107,23 @@ fn negative_clearance_is_refused() {
 #[test]
 fn start_or_goal_off_the_grid_is_refused() {
     // Between two rows.
-    assert_eq!(with(|p| p.start[1] = 4.5).err(), Some(SceneError::StartOffGrid));
+    assert_eq!(
+        with(|p| p.start[1] = 4.5).err(),
+        Some(SceneError::StartOffGrid)
+    );
     // On a grid point, but not on plane 0.
-    assert_eq!(with(|p| p.start[0] = 2.0).err(), Some(SceneError::StartOffGrid));
-    assert_eq!(with(|p| p.goal[2] = 1.5).err(), Some(SceneError::GoalOffGrid));
-    assert_eq!(with(|p| p.goal[0] = 20.0).err(), Some(SceneError::GoalOffGrid));
+    assert_eq!(
+        with(|p| p.start[0] = 2.0).err(),
+        Some(SceneError::StartOffGrid)
+    );
+    assert_eq!(
+        with(|p| p.goal[2] = 1.5).err(),
+        Some(SceneError::GoalOffGrid)
+    );
+    assert_eq!(
+        with(|p| p.goal[0] = 20.0).err(),
+        Some(SceneError::GoalOffGrid)
+    );
     assert_eq!(
         with(|p| p.start[1] = 25.0).err(),
         Some(SceneError::StartOutOfBounds)
@@ -186,7 +211,12 @@ fn too_many_obstacles_are_refused() {
     let tets: Vec<[P3; 4]> = (0..17)
         .map(|i| {
             let x = 2.0 + f64::from(i);
-            [[x, 18., 9.], [x + 0.5, 18., 9.], [x, 18.5, 9.], [x, 18., 9.5]]
+            [
+                [x, 18., 9.],
+                [x + 0.5, 18., 9.],
+                [x, 18.5, 9.],
+                [x, 18., 9.5],
+            ]
         })
         .collect();
     let slices: Vec<&[P3]> = tets.iter().map(|t| t.as_slice()).collect();
