@@ -14,3 +14,4 @@ pub mod output;
 pub mod planner;
 pub mod scene_file;
 pub mod stats;
+pub mod table;

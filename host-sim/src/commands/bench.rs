@@ -10,6 +10,7 @@ use crate::output::{Mode, Report};
 use crate::planner::{Method, Outcome, Prepared, Request, config_for, run as run_plan};
 use crate::scene_file::SceneFile;
 use crate::stats::Summary;
+use crate::table::{Column, Format, Table};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::json;
@@ -27,6 +28,12 @@ pub struct BenchArgs {
     /// Colony options.
     #[command(flatten)]
     pub colony: ColonyFlags,
+    /// Also write the table as CSV (full precision, shares as 0..1) to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Also write the table as a Markdown table to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub markdown: Option<PathBuf>,
     /// Output flags.
     #[command(flatten)]
     pub common: CommonFlags,
@@ -55,7 +62,39 @@ pub fn run(a: &BenchArgs) -> Result<Report, CliError> {
         rows.push((method, summary));
     }
     bar.finish_and_clear();
+    let table = bench_table(&rows, &optimal);
+    for (file, body) in [(&a.csv, table.csv()), (&a.markdown, table.markdown())] {
+        if let Some(file) = file {
+            std::fs::write(file, body)
+                .map_err(|e| CliError::input(format!("{}: cannot write: {e}", file.display())))?;
+        }
+    }
     Ok(report(a, &p, &optimal, &rows))
+}
+
+/// The Table-5 table: one row per colony, then the optimum (deterministic: one length, no
+/// spread, optimal by definition). The text report, `--csv` and `--markdown` all come from it.
+pub fn bench_table(rows: &[(Method, Summary)], opt: &Outcome) -> Table {
+    let mut table = Table::new(
+        "algorithm",
+        "algorithm",
+        vec![
+            Column::new("mean", "mean", Format::Fixed(4)),
+            Column::new("best", "best", Format::Fixed(4)),
+            Column::new("worst", "worst", Format::Fixed(4)),
+            Column::new("std", "std", Format::Fixed(4)),
+            Column::new("optimal_share", "optimal", Format::Percent),
+            Column::new("ms_per_run", "ms/run", Format::Fixed(3)),
+        ],
+    );
+    for (m, s) in rows {
+        let cells = [s.mean, s.min, s.max, s.std, s.optimal_share, s.mean_time_ms];
+        table.push(m.name(), cells.into_iter().map(Some).collect());
+    }
+    let o = opt.length;
+    let cells = [o, o, o, 0.0, 1.0, opt.millis];
+    table.push("optimum", cells.into_iter().map(Some).collect());
+    table
 }
 
 /// The optimum, timed over a few repetitions (it is fast and deterministic).
@@ -139,28 +178,6 @@ fn report(a: &BenchArgs, p: &Prepared, opt: &Outcome, rows: &[(Method, Summary)]
         p.file.preset.name()
     );
     let _ = writeln!(t);
-    let _ = writeln!(
-        t,
-        "{:<10} {:>9} {:>9} {:>9} {:>8} {:>8} {:>9}",
-        "algorithm", "mean", "best", "worst", "std", "optimal", "ms/run"
-    );
-    for (m, s) in rows {
-        let _ = writeln!(
-            t,
-            "{:<10} {:>9.4} {:>9.4} {:>9.4} {:>8.4} {:>7.0}% {:>9.3}",
-            m.name(),
-            s.mean,
-            s.min,
-            s.max,
-            s.std,
-            s.optimal_share * 100.0,
-            s.mean_time_ms
-        );
-    }
-    let _ = writeln!(
-        t,
-        "{:<10} {:>9.4} {:>9} {:>9} {:>8} {:>8} {:>9.3}",
-        "optimum", opt.length, "-", "-", "-", "-", opt.millis
-    );
+    t.push_str(&bench_table(rows, opt).text());
     Report { json, text: t }
 }
