@@ -8,7 +8,17 @@ use std::process::ExitCode;
 
 /// spacearm host simulator: plan, benchmark and verify obstacle-avoidance paths.
 #[derive(Parser, Debug)]
-#[command(name = "host-sim", version, about, long_about = None)]
+#[command(
+    name = "host-sim",
+    version,
+    about,
+    long_about = None,
+    after_help = "Every command takes --json (one JSON object on stdout, nothing else there) and \
+--quiet (no progress bars).\nExit codes: 0 ok, 1 failed check or internal error, 2 bad input.\n\n\
+Examples:\n  host-sim plan scenes/paper.toml --json\n  host-sim bench scenes/paper.toml --runs 100 \
+--markdown table5.md\n  host-sim plot scenes/paper.toml --out plots\n  host-sim verify\n  \
+host-sim <COMMAND> --help"
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -25,7 +35,7 @@ pub enum Command {
     Plan(commands::plan::PlanArgs),
     /// Run many seeds of every colony and compare with the optimum (the paper's Table 5).
     #[command(
-        after_help = "Examples:\n  host-sim bench scenes/paper.toml --runs 100\n  host-sim bench scenes/paper.toml --runs 20 --kernel f32 --json"
+        after_help = "Examples:\n  host-sim bench scenes/paper.toml --runs 100\n  host-sim bench scenes/paper.toml --runs 20 --kernel f32 --json\n  host-sim bench scenes/paper.toml --runs 100 --csv table5.csv --markdown table5.md"
     )]
     Bench(commands::bench::BenchArgs),
     /// Print the robot model (modified DH, SI units; SPEC §7).
@@ -41,6 +51,11 @@ pub enum Command {
         after_help = "Examples:\n  host-sim verify\n  host-sim verify --bless   # rewrite tests/golden from the code's own output"
     )]
     Verify(commands::verify::VerifyArgs),
+    /// Draw the scene with its planned paths, and the colonies' convergence (SVG and PNG).
+    #[command(
+        after_help = "Examples:\n  host-sim plot scenes/paper.toml                      # plots/paper-{scene,convergence}.{svg,png}\n  host-sim plot scenes/paper.toml --algorithm improved --seed 7 --out /tmp/plots\n  host-sim plot scenes/paper.toml --runs 100 --format png --out docs/img   # the README images\n  host-sim plot scenes/paper.toml --runs 5 --json -q"
+    )]
+    Plot(commands::plot::PlotArgs),
 }
 
 /// Parses the command line, runs the command, prints, and returns the exit code.
@@ -63,8 +78,9 @@ pub fn main() -> ExitCode {
         Command::Plan(a) => finish(a.mode(), commands::plan::run(a)),
         Command::Bench(a) => finish(a.mode(), commands::bench::run(a)),
         Command::Verify(a) => finish(a.mode(), commands::verify::run(a)),
-        Command::Model(a) => commands::emit(a.json, commands::model::run(a)),
-        Command::Kinematics(a) => commands::emit(a.json, commands::kinematics::run(a)),
+        Command::Plot(a) => finish(a.mode(), commands::plot::run(a)),
+        Command::Model(a) => commands::emit(a.common.json, commands::model::run(a)),
+        Command::Kinematics(a) => commands::emit(a.common.json, commands::kinematics::run(a)),
     }
 }
 

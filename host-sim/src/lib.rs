@@ -12,6 +12,7 @@ pub mod error;
 pub mod model_file;
 pub mod output;
 pub mod planner;
+pub mod plot;
 pub mod scene_file;
 pub mod stats;
 pub mod table;

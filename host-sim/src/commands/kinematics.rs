@@ -37,9 +37,9 @@ pub struct KinematicsArgs {
     /// Model file (default: models/srs7.toml of the repository, else the built-in copy).
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,
-    /// Print one JSON object instead of text.
-    #[arg(long)]
-    pub json: bool,
+    /// Output flags (`--quiet` is accepted for consistency: this command prints no progress).
+    #[command(flatten)]
+    pub common: crate::cli::CommonFlags,
 }
 
 /// Parses the base pose options.
@@ -101,7 +101,7 @@ pub fn run(args: &KinematicsArgs) -> Result<String, String> {
     let base = parse_base_pose(&args.base_pos, &args.base_quat)?;
     let m = load_model(args.model.as_deref())?;
     let state = m.model.evaluate(&base, &q).map_err(|e| e.to_string())?;
-    if args.json {
+    if args.common.json {
         Ok(kinematics_json(&state).to_string())
     } else {
         Ok(kinematics_text(&state, &m.name, &q))

@@ -14,9 +14,9 @@ pub struct ModelArgs {
     /// Model file (default: models/srs7.toml of the repository, else the built-in copy).
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,
-    /// Print one JSON object instead of text.
-    #[arg(long)]
-    pub json: bool,
+    /// Output flags (`--quiet` is accepted for consistency: this command prints no progress).
+    #[command(flatten)]
+    pub common: crate::cli::CommonFlags,
 }
 
 /// The model as the JSON value of SPEC section 7 (plus `joint_limits`).
@@ -101,7 +101,7 @@ fn model_text(m: &LoadedModel) -> String {
 /// Runs `host-sim model`: stdout text, or a one-line error.
 pub fn run(args: &ModelArgs) -> Result<String, String> {
     let m = load_model(args.model.as_deref())?;
-    if args.json {
+    if args.common.json {
         Ok(model_json(&m).to_string())
     } else {
         Ok(model_text(&m))

@@ -1,0 +1,174 @@
+//! The convergence figure (the paper's Figs. 8 and 10): the best length after each
+//! iteration, averaged over runs, with the runs' min–max band, and the optimum as a
+//! horizontal line.
+
+use super::{FONT, Figure, OPTIMAL, err, padded, tick};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One colony's curve over many runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    /// Legend text.
+    pub label: String,
+    /// Colour of the mean line and (lighter) the band.
+    pub color: RGBColor,
+    /// Mean best length after iteration i (index 0 = iteration 1).
+    pub mean: Vec<f64>,
+    /// Lowest best length over the runs after iteration i.
+    pub min: Vec<f64>,
+    /// Highest best length over the runs after iteration i.
+    pub max: Vec<f64>,
+}
+
+impl Curve {
+    /// Mean, min and max per iteration of the runs' histories; a run shorter than the
+    /// longest counts only where it has values. `None` when no run has any value.
+    pub fn of(label: String, color: RGBColor, histories: &[Vec<f64>]) -> Option<Curve> {
+        let len = histories.iter().map(Vec::len).max().unwrap_or(0);
+        if len == 0 {
+            return None;
+        }
+        let (mut mean, mut min, mut max) = (Vec::new(), Vec::new(), Vec::new());
+        for i in 0..len {
+            let values: Vec<f64> = histories
+                .iter()
+                .filter_map(|h| h.get(i).copied())
+                .filter(|x| x.is_finite())
+                .collect();
+            if values.is_empty() {
+                return None;
+            }
+            mean.push(values.iter().sum::<f64>() / values.len() as f64);
+            min.push(values.iter().copied().fold(f64::INFINITY, f64::min));
+            max.push(values.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        }
+        Some(Curve {
+            label,
+            color,
+            mean,
+            min,
+            max,
+        })
+    }
+}
+
+/// Everything the convergence figure shows.
+#[derive(Clone, Debug)]
+pub struct ConvergenceFigure {
+    /// Title line.
+    pub title: String,
+    /// The colonies' curves, drawn in this order.
+    pub curves: Vec<Curve>,
+    /// The grid optimum's length and its legend text.
+    pub optimum: Option<(f64, String)>,
+}
+
+impl Figure for ConvergenceFigure {
+    fn size(&self) -> (u32, u32) {
+        (900, 560)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let iterations = self.curves.iter().map(|c| c.mean.len()).max().unwrap_or(1);
+        let values = self
+            .curves
+            .iter()
+            .flat_map(|c| c.min.iter().chain(&c.max))
+            .chain(self.optimum.as_ref().map(|o| &o.0))
+            .copied()
+            .filter(|x| x.is_finite());
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+        let last = iterations.max(2) as f64;
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, (FONT, 20))
+            .margin(14)
+            .margin_right(24)
+            .x_label_area_size(48)
+            .y_label_area_size(64)
+            .build_cartesian_2d(1.0..last, padded(lo, hi, 0.06))
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("iteration")
+            .y_desc("best path length")
+            .light_line_style(BLACK.mix(0.04))
+            .bold_line_style(BLACK.mix(0.1))
+            .label_style((FONT, 13))
+            .axis_desc_style((FONT, 15))
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .draw()
+            .map_err(err)?;
+        let it = |i: usize| (i + 1) as f64;
+        for c in &self.curves {
+            let upper = c.max.iter().enumerate().map(|(i, &y)| (it(i), y));
+            let lower = c.min.iter().enumerate().rev().map(|(i, &y)| (it(i), y));
+            let band: Vec<(f64, f64)> = upper.chain(lower).collect();
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    band,
+                    c.color.mix(0.15).filled(),
+                )))
+                .map_err(err)?;
+        }
+        for c in &self.curves {
+            let color = c.color;
+            chart
+                .draw_series(LineSeries::new(
+                    c.mean.iter().enumerate().map(|(i, &y)| (it(i), y)),
+                    color.stroke_width(2),
+                ))
+                .map_err(err)?
+                .label(c.label.clone())
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + Rectangle::new([(0, -6), (24, 6)], color.mix(0.25).filled())
+                        + PathElement::new(vec![(0, 0), (24, 0)], color.stroke_width(2))
+                });
+        }
+        if let Some((length, label)) = &self.optimum {
+            chart
+                .draw_series(LineSeries::new(
+                    [(1.0, *length), (last, *length)],
+                    OPTIMAL.stroke_width(2),
+                ))
+                .map_err(err)?
+                .label(label.clone())
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 24, y)], OPTIMAL.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .margin(12)
+            .label_font((FONT, 15))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK.mix(0.4))
+            .draw()
+            .map_err(err)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn curve_of_two_runs() {
+        let c = Curve::of(
+            "x".into(),
+            OPTIMAL,
+            &[vec![4.0, 2.0, 2.0], vec![6.0, 6.0, 4.0]],
+        )
+        .unwrap();
+        assert_eq!(c.mean, vec![5.0, 4.0, 3.0]);
+        assert_eq!(c.min, vec![4.0, 2.0, 2.0]);
+        assert_eq!(c.max, vec![6.0, 6.0, 4.0]);
+        assert!(Curve::of("x".into(), OPTIMAL, &[]).is_none());
+        assert!(Curve::of("x".into(), OPTIMAL, &[vec![]]).is_none());
+    }
+}
