@@ -142,7 +142,7 @@ macro_rules! markers {
             .draw_series(std::iter::once(
                 EmptyElement::at($g)
                     + TriangleMarker::new((0, 0), 7, dot)
-                    + Text::new("G", (7, -18), font),
+                    + Text::new("G", (-16, -24), font),
             ))
             .map_err(err)?;
     }};
@@ -215,7 +215,7 @@ impl SceneFigure {
         let names = [
             ("x", [(x0 + x1) / 2.0, y0 - 0.12 * ey, z0]),
             ("y", [x1 + 0.1 * ex, (y0 + y1) / 2.0, z0]),
-            ("z", [x0, y0 - 0.06 * ey, z1 + 0.05 * ez]),
+            ("z", [x0, y0 - 0.06 * ey, z1 + 0.16 * ez]),
         ];
         chart
             .draw_series(
