@@ -117,7 +117,8 @@ pub fn run(a: &PlotArgs) -> Result<Report, CliError> {
     let mut file = SceneFile::load(&a.scene)?;
     a.colony.apply(&mut file);
     let seed = a.seed.unwrap_or(file.seed);
-    let p = Prepared::new(file, a.colony.heuristic)?;
+    let heuristic = a.colony.heuristic_for(&file);
+    let p = Prepared::new(file, heuristic)?;
     let methods = a.algorithm.methods();
     let colonies: Vec<Method> = methods
         .iter()
