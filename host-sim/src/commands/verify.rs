@@ -150,11 +150,15 @@ fn golden_lines(p: &Prepared, preset: Preset, seeds: u64) -> Result<Vec<String>,
             } else {
                 "-"
             };
+            let kernel = if c.method == Method::Optimal {
+                "-"
+            } else {
+                c.kernel.name()
+            };
             let line = format!(
-                "{} {} {} {preset} {} {:.17e} {}",
+                "{} {} {kernel} {preset} {} {:.17e} {}",
                 p.heuristic.name(),
                 c.method.name(),
-                c.kernel.name(),
                 c.seed,
                 first.length,
                 first.hash_hex()
