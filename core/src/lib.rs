@@ -22,7 +22,8 @@
 //! Beside the planner, [`kinematics`] models the free-floating S-R-S arm: forward
 //! kinematics, the fixed-base Jacobian, the momentum matrices and the Generalized Jacobian
 //! J* of the paper's eq. (1), generic over `f32`/`f64`. [`reference`] holds the paper scene
-//! and the capacity presets.
+//! and the capacity presets. [`tracking`] follows a planned path with that arm: damped
+//! least squares on J*, joint limits, and the reacting free-floating base integrated.
 //!
 //! The caller owns all storage (`const fn new()` everywhere, so state can live in a
 //! `static`), and every fallible operation returns a small `Copy` error enum.
@@ -51,3 +52,4 @@ pub mod optimum;
 pub mod path;
 pub mod reference;
 pub mod scene;
+pub mod tracking;

@@ -41,6 +41,11 @@ pub enum Command {
         after_help = "Examples:\n  host-sim verify\n  host-sim verify --bless   # rewrite tests/golden from the code's own output"
     )]
     Verify(commands::verify::VerifyArgs),
+    /// Follow a planned path with the free-floating arm: J* tracking, joint limits, base drift.
+    #[command(
+        after_help = "Examples:\n  host-sim track scenes/paper.toml\n  host-sim track scenes/paper.toml --json --csv paper-track.csv"
+    )]
+    Track(commands::track::TrackArgs),
 }
 
 /// Parses the command line, runs the command, prints, and returns the exit code.
@@ -63,6 +68,7 @@ pub fn main() -> ExitCode {
         Command::Plan(a) => finish(a.mode(), commands::plan::run(a)),
         Command::Bench(a) => finish(a.mode(), commands::bench::run(a)),
         Command::Verify(a) => finish(a.mode(), commands::verify::run(a)),
+        Command::Track(a) => finish(a.mode(), commands::track::run(a)),
         Command::Model(a) => commands::emit(a.json, commands::model::run(a)),
         Command::Kinematics(a) => commands::emit(a.json, commands::kinematics::run(a)),
     }

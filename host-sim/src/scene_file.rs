@@ -18,6 +18,42 @@ struct FileScene {
     obstacles: Vec<Spanned<FileObstacle>>,
     #[serde(default)]
     aco: Option<Spanned<FileAco>>,
+    #[serde(default)]
+    workspace: Option<Spanned<FileWorkspace>>,
+}
+
+/// The optional `[workspace]` table: where the scene sits in the arm's inertial frame.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileWorkspace {
+    scale: f64,
+    origin: [f64; 3],
+    #[serde(default)]
+    rotation: Option<[[f64; 3]; 3]>,
+}
+
+/// Scale and placement of a scene in the arm's workspace (`[workspace]`, issue 5): a scene
+/// point `p` is at `origin + scale · rotation · p` in the inertial frame (metres).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Workspace {
+    /// Metres per scene unit.
+    pub scale: f64,
+    /// Inertial position of the scene origin (m).
+    pub origin: [f64; 3],
+    /// Rotation from scene axes to inertial axes, as rows (default: identity).
+    pub rotation: [[f64; 3]; 3],
+}
+
+impl Workspace {
+    /// The placement of the paper scene (`scenes/paper.toml`), also used by a scene without
+    /// a `[workspace]` table: 0.05 m per unit; scene x → inertial y, scene y → inertial z,
+    /// scene z → inertial x; scene origin at (2.05, −0.55, 0.55) m. The paper's path then
+    /// lies 2.1–2.6 m from the shoulder (reach 3.16 m), with the elbow well bent (docs/tracking.md).
+    pub const PAPER: Workspace = Workspace {
+        scale: 0.05,
+        origin: [2.05, -0.55, 0.55],
+        rotation: [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+    };
 }
 
 #[derive(Deserialize)]
@@ -76,6 +112,8 @@ pub struct SceneFile {
     pub improved: ColonyConfig,
     /// `[aco] seed`, default 1.
     pub seed: u64,
+    /// `[workspace]`, if the file has one.
+    pub workspace: Option<Workspace>,
     /// Points errors found later (grid build, reachability) at the right line.
     locator: Locator,
 }
@@ -98,6 +136,7 @@ struct FieldSpans {
     start: Range<usize>,
     goal: Range<usize>,
     obstacles: Vec<Range<usize>>,
+    workspace: Option<Range<usize>>,
 }
 
 impl SceneFile {
@@ -128,6 +167,7 @@ impl SceneFile {
             start: file.grid.get_ref().start.span(),
             goal: file.grid.get_ref().goal.span(),
             obstacles: file.obstacles.iter().map(Spanned::span).collect(),
+            workspace: file.workspace.as_ref().map(Spanned::span),
         };
         let g = file.grid.get_ref();
         let main_axis = match g.main_axis.get_ref().as_str() {
@@ -158,6 +198,16 @@ impl SceneFile {
             .collect();
         let (preset, improved, seed) = colony_settings(path, &text, file.aco.as_ref())?;
         let name = file.name.get_ref().clone();
+        let workspace = file.workspace.as_ref().map(|w| {
+            let w = w.get_ref();
+            Workspace {
+                scale: w.scale,
+                origin: w.origin,
+                rotation: w
+                    .rotation
+                    .unwrap_or([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+            }
+        });
         let locator = Locator {
             path: path.to_path_buf(),
             text,
@@ -172,6 +222,7 @@ impl SceneFile {
             preset,
             improved,
             seed,
+            workspace,
             locator,
         })
     }
@@ -179,6 +230,14 @@ impl SceneFile {
     /// A scene error, located at the line of the field it is about.
     pub fn scene_error(&self, e: &SceneError) -> CliError {
         self.locator.field_error(e.field(), &e.to_string())
+    }
+
+    /// An error about the `[workspace]` table, located at its line (at the `[grid]` table
+    /// when the file has none).
+    pub fn workspace_error(&self, message: &str) -> CliError {
+        let l = &self.locator;
+        let span = l.spans.workspace.as_ref().unwrap_or(&l.spans.grid);
+        located(&l.path, Some(line_of(&l.text, span.start)), message)
     }
 
     /// An error about `field`, located at its line.

@@ -5,6 +5,7 @@ pub mod bench;
 pub mod kinematics;
 pub mod model;
 pub mod plan;
+pub mod track;
 pub mod verify;
 
 use std::process::ExitCode;

@@ -1,0 +1,303 @@
+//! The closed tracking loop: one control period per [`Tracker::step`].
+//!
+//! At step `k` (time `t_k = k·dt` into the current segment), with the state `(q, base)`:
+//!
+//! 1. J*, Jb, Hb, Hbm at the state ([`Model::evaluate`]); actual end-effector position `x`.
+//! 2. Command `ẋ_c = (x_ref(t_{k+1}) − x_ref(t_k))/dt + K·(x_ref(t_k) − x)`: the reference's
+//!    mean velocity over the period (exact feed-forward for a held rate) plus proportional
+//!    feedback on the position error.
+//! 3. `q̇ = J⁺·ẋ_c + (E − J⁺J)·z` with the damped inverse of J*'s position rows
+//!    ([`super::position_dls`]) and the secondary task `z` of [`super::limits`]. Orientation
+//!    is free.
+//! 4. Rate scaling into the joint-rate limits, then the joint-angle guard.
+//! 5. Base twist `−Hb⁻¹·Hbm·q̇`; momentum residual `Hb·[v_b; ω_b] + Hbm·q̇` (zero up to
+//!    rounding) and the arm's own momentum `Hbm·q̇` (what it would be with the base held),
+//!    both recorded.
+//! 6. Joints and base advanced over `dt` ([`super::advance`]).
+//!
+//! The returned [`Sample`] describes the state at `t_k` and the rates applied from it.
+
+use nalgebra::{RealField, Vector3};
+
+use super::limits::{guard_angles, limit_margin, scale_rates, secondary_rates};
+use super::{Segment, TrackError, advance, position_dls, position_rows, to_f32};
+use crate::kinematics::{BasePose, DampingRule, JOINTS, JointVector, Model, Vector6, c};
+
+/// Manipulability threshold `w0` of the reference damping (m³).
+pub const REFERENCE_W0: f64 = 0.05;
+/// Damping at a singularity `λ_max` of the reference damping (m).
+pub const REFERENCE_LAMBDA_MAX: f64 = 0.05;
+
+/// Settings of the tracking loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackerConfig<T> {
+    /// Control period (s).
+    pub dt: T,
+    /// RK4 sub-steps of the base per period (>= 1).
+    pub substeps: u8,
+    /// Peak end-effector reference speed (m/s).
+    pub speed: T,
+    /// Position feedback gain `K` (1/s); `K·dt` must lie in `(0, 1]`.
+    pub gain: T,
+    /// Nakamura–Hanafusa threshold `w0` on the manipulability of J*'s position rows (m³).
+    pub damping_w0: T,
+    /// Damping `λ_max` at a singularity (m).
+    pub damping_lambda_max: T,
+    /// Joint-rate limits (rad/s).
+    pub rate_limits: [T; JOINTS],
+    /// Distance the angle guard keeps from every joint limit (rad).
+    pub limit_guard: T,
+    /// Margin below which the limit repulsion acts (rad).
+    pub limit_zone: T,
+    /// Gain of the null-space pull toward the initial posture (1/s).
+    pub posture_gain: T,
+    /// Position error that aborts tracking (m).
+    pub abort_error: T,
+}
+
+impl<T: RealField + Copy> TrackerConfig<T> {
+    /// The project's values (docs/tracking.md): 100 Hz control, 4 base sub-steps, 5 cm/s peak
+    /// speed, `K = 20/s`, damping `w0 = 0.05 m³`, `λ_max = 0.05 m`, 0.1 rad/s on every
+    /// joint, guard 2°, repulsion zone 15°, posture gain 0.1/s, abort at 5 cm.
+    pub fn reference() -> Self {
+        Self {
+            dt: c(0.01),
+            substeps: 4,
+            speed: c(0.05),
+            gain: c(20.0),
+            damping_w0: c(REFERENCE_W0),
+            damping_lambda_max: c(REFERENCE_LAMBDA_MAX),
+            rate_limits: [c(0.1); JOINTS],
+            limit_guard: c(2f64.to_radians()),
+            limit_zone: c(15f64.to_radians()),
+            posture_gain: c(0.1),
+            abort_error: c(0.05),
+        }
+    }
+
+    /// Checks every setting (the error names the first bad one) and returns the damping rule.
+    pub fn validate(&self) -> Result<DampingRule<T>, TrackError> {
+        let pos = |x: T| x.is_finite() && x > T::zero();
+        let nonneg = |x: T| x.is_finite() && x >= T::zero();
+        if !pos(self.dt) {
+            return Err(TrackError::BadConfig("dt"));
+        }
+        if self.substeps == 0 {
+            return Err(TrackError::BadConfig("substeps"));
+        }
+        if !pos(self.speed) {
+            return Err(TrackError::BadConfig("speed"));
+        }
+        if !(pos(self.gain) && self.gain * self.dt <= T::one()) {
+            return Err(TrackError::BadConfig("gain (0 < gain·dt <= 1)"));
+        }
+        if !self.rate_limits.iter().all(|&r| pos(r)) {
+            return Err(TrackError::BadConfig("rate_limits"));
+        }
+        if !(nonneg(self.limit_guard) && nonneg(self.limit_zone)) {
+            return Err(TrackError::BadConfig("limit_guard/limit_zone"));
+        }
+        if !nonneg(self.posture_gain) {
+            return Err(TrackError::BadConfig("posture_gain"));
+        }
+        if !pos(self.abort_error) {
+            return Err(TrackError::BadConfig("abort_error"));
+        }
+        DampingRule::new(self.damping_w0, self.damping_lambda_max)
+            .map_err(|_| TrackError::BadConfig("damping_w0/damping_lambda_max"))
+    }
+}
+
+/// One control period, as recorded by the host.
+#[derive(Clone, Copy, Debug)]
+pub struct Sample<T: nalgebra::Scalar> {
+    /// Time since tracking started (s).
+    pub time: T,
+    /// Joint angles at the start of the period (rad).
+    pub q: JointVector<T>,
+    /// Joint rates applied over the period (rad/s).
+    pub qdot: JointVector<T>,
+    /// Base pose at the start of the period.
+    pub base: BasePose<T>,
+    /// Base twist `[v_b; ω_b]` induced by `qdot` at that state.
+    pub base_twist: Vector6<T>,
+    /// Actual end-effector position (m).
+    pub position: Vector3<T>,
+    /// Reference position (m).
+    pub reference: Vector3<T>,
+    /// `|reference − position|` (m).
+    pub error: T,
+    /// Momentum residual `Hb·[v_b; ω_b] + Hbm·q̇` (`[P; L_b]`, kg·m/s and kg·m²/s).
+    pub momentum: Vector6<T>,
+    /// The arm's momentum with the base held, `Hbm·q̇` (the scale of `momentum`).
+    pub arm_momentum: Vector6<T>,
+    /// Manipulability of J*'s position rows (m³).
+    pub manipulability: T,
+    /// Damping `λ²` used (m²).
+    pub lambda_squared: T,
+    /// `|q̇|` straight out of the damped least squares, before any limit (rad/s).
+    pub dls_rate_norm: T,
+    /// Factor applied by the rate limiter (1 when inactive).
+    pub rate_scale: T,
+    /// Joints clamped by the angle guard in this period.
+    pub guarded: u8,
+    /// Smallest joint-limit margin at `q` (rad) and its joint.
+    pub margin: super::LimitMargin<T>,
+}
+
+/// The tracking loop's state. Holds the model by reference; no heap.
+#[derive(Clone, Copy, Debug)]
+pub struct Tracker<'m, T: RealField + Copy> {
+    model: &'m Model<T>,
+    config: TrackerConfig<T>,
+    damping: DampingRule<T>,
+    q: JointVector<T>,
+    base: BasePose<T>,
+    posture: JointVector<T>,
+    segment: Segment<T>,
+    segment_steps: u32,
+    step_in_segment: u32,
+    total_steps: u64,
+}
+
+impl<'m, T: RealField + Copy> Tracker<'m, T> {
+    /// A tracker at rest in `(q, base)`; the posture of the secondary task is `q`. The first
+    /// segment is a zero-length hold at the current end-effector position.
+    pub fn new(
+        model: &'m Model<T>,
+        config: TrackerConfig<T>,
+        q: JointVector<T>,
+        base: BasePose<T>,
+    ) -> Result<Self, TrackError> {
+        let damping = config.validate()?;
+        for ((&qi, l), n) in q.iter().zip(model.params().limits.iter()).zip(1u8..) {
+            if !(qi.is_finite() && qi >= l.lower && qi <= l.upper) {
+                return Err(TrackError::OutsideLimits(n));
+            }
+        }
+        let x = model.evaluate(&base, &q)?.fk.end_effector.position;
+        let segment = Segment::hold(x, T::zero())?;
+        Ok(Self {
+            model,
+            config,
+            damping,
+            q,
+            base,
+            posture: q,
+            segment,
+            segment_steps: 0,
+            step_in_segment: 0,
+            total_steps: 0,
+        })
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &TrackerConfig<T> {
+        &self.config
+    }
+
+    /// Current joint angles (rad).
+    pub fn q(&self) -> JointVector<T> {
+        self.q
+    }
+
+    /// Current base pose.
+    pub fn base(&self) -> BasePose<T> {
+        self.base
+    }
+
+    /// Time since tracking started (s).
+    pub fn time(&self) -> T {
+        self.config.dt * c::<T>(self.total_steps as f64)
+    }
+
+    /// Starts following `segment` from its beginning.
+    pub fn set_segment(&mut self, segment: Segment<T>) {
+        self.segment_steps = segment.steps(self.config.dt);
+        self.segment = segment;
+        self.step_in_segment = 0;
+    }
+
+    /// Starts the straight segment `from → to` at the configured speed.
+    pub fn line_to(&mut self, from: Vector3<T>, to: Vector3<T>) -> Result<(), TrackError> {
+        let s = Segment::new(from, to, self.config.speed)?;
+        self.set_segment(s);
+        Ok(())
+    }
+
+    /// The segment being followed.
+    pub fn segment(&self) -> &Segment<T> {
+        &self.segment
+    }
+
+    /// Control periods the current segment takes.
+    pub fn segment_steps(&self) -> u32 {
+        self.segment_steps
+    }
+
+    /// True once the reference has reached the segment's end.
+    pub fn segment_finished(&self) -> bool {
+        self.step_in_segment >= self.segment_steps
+    }
+
+    /// Runs one control period (module docs) and returns what happened in it.
+    pub fn step(&mut self) -> Result<Sample<T>, TrackError> {
+        let cfg = self.config;
+        let model = self.model;
+        let limits = &model.params().limits;
+        let ks = model.evaluate(&self.base, &self.q)?;
+        let x = ks.fk.end_effector.position;
+        let t0 = cfg.dt * c::<T>(f64::from(self.step_in_segment));
+        let r0 = self.segment.position(t0);
+        let r1 = self.segment.position(t0 + cfg.dt);
+        let e = r0 - x;
+        let error = e.norm();
+        // A NaN error also aborts.
+        if !error.is_finite() || error > cfg.abort_error {
+            return Err(TrackError::Diverged {
+                error: to_f32(error),
+                limit: to_f32(cfg.abort_error),
+            });
+        }
+        let xdot = (r1 - r0) / cfg.dt + e * cfg.gain;
+        let z = secondary_rates(
+            limits,
+            &cfg.rate_limits,
+            &self.q,
+            &self.posture,
+            cfg.posture_gain,
+            cfg.limit_zone,
+        );
+        let j = position_rows(&ks.jstar);
+        let s = position_dls(&j, &xdot, &z, &self.damping)?;
+        let (scaled, rate_scale) = scale_rates(&s.qdot, &cfg.rate_limits);
+        let (qdot, guarded) = guard_angles(limits, &self.q, &scaled, cfg.dt, cfg.limit_guard);
+        let base_twist = ks.base_twist_per_qdot * qdot;
+        let arm_momentum = ks.hbm * qdot;
+        let momentum = ks.hb * base_twist + arm_momentum;
+        let sample = Sample {
+            time: self.time(),
+            q: self.q,
+            qdot,
+            base: self.base,
+            base_twist,
+            position: x,
+            reference: r0,
+            error,
+            momentum,
+            arm_momentum,
+            manipulability: s.manipulability,
+            lambda_squared: s.lambda_squared,
+            dls_rate_norm: s.qdot.norm(),
+            rate_scale,
+            guarded,
+            margin: limit_margin(limits, &self.q),
+        };
+        let (base, q) = advance(model, &self.base, &self.q, &qdot, cfg.dt, cfg.substeps)?;
+        self.base = base;
+        self.q = q;
+        self.step_in_segment = self.step_in_segment.saturating_add(1);
+        self.total_steps = self.total_steps.saturating_add(1);
+        Ok(sample)
+    }
+}
