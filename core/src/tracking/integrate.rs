@@ -3,10 +3,15 @@
 //! The joint rates are held constant over the period (zero-order hold, ideal rate servos), so
 //! `q(t0 + s) = q0 + s·q̇` exactly. The base is free: at every instant its twist is
 //! `[v_b; ω_b] = −Hb⁻¹·Hbm·q̇` (zero momentum), which depends on `q(s)` and on the base
-//! attitude. It is integrated with `n` classical RK4 sub-steps in which the attitude stages
-//! are formed on the unit sphere with the exponential map, `Q ← exp(h·ω/2) ⊗ Q` (inertial `ω`,
-//! body-to-inertial `Q`), and the base CoM position with the matching RK4 average of `v_b`.
-//! The quaternion is renormalised after every product, so it stays a unit quaternion.
+//! attitude. It is integrated with `n` sub-steps of the Runge–Kutta–Munthe-Kaas method of
+//! order 4 (RKMK4): `Ṙ = [ω]×·R` is written `R = exp([θ]×)·R0` with
+//! `θ̇ = dexp⁻¹_θ(ω) ≈ ω − ½·θ×ω + (1/12)·θ×(θ×ω)` (exact to the order needed), the
+//! classical RK4 tableau is applied to `θ` in the Lie algebra, and every stage attitude is
+//! `exp(θ_i) ⊗ Q` on the unit sphere (the quaternion exponential map, inertial `ω`,
+//! body-to-inertial `Q`). The base CoM position takes the matching RK4 average of `v_b`. The
+//! quaternion is renormalised after every product, so it stays a unit quaternion. Without the
+//! `dexp⁻¹` correction the scheme would only be of order 2 (measured: the attitude error
+//! falls 4× per halving of the sub-step instead of 16×).
 
 use nalgebra::{Quaternion, RealField, UnitQuaternion, Vector3};
 
@@ -46,11 +51,17 @@ fn base_twist<T: RealField + Copy>(
     Ok(model.evaluate(&pose, q)?.base_twist_per_qdot * qdot)
 }
 
+/// `dexp⁻¹_θ(ω)` on so(3), truncated after the term of order `|θ|²` (enough for order 4).
+fn dexp_inv<T: RealField + Copy>(theta: &Vector3<T>, w: &Vector3<T>) -> Vector3<T> {
+    let tw = theta.cross(w);
+    w - tw * c::<T>(0.5) + theta.cross(&tw) * c::<T>(1.0 / 12.0)
+}
+
 fn split<T: RealField + Copy>(t: &Vector6<T>) -> (Vector3<T>, Vector3<T>) {
     (Vector3::new(t.x, t.y, t.z), Vector3::new(t.w, t.a, t.b))
 }
 
-/// The state after holding `qdot` for `dt` seconds from `(base, q)`, with `substeps` RK4
+/// The state after holding `qdot` for `dt` seconds from `(base, q)`, with `substeps` RKMK4
 /// sub-steps for the base (at least 1).
 pub fn advance<T: RealField + Copy>(
     model: &Model<T>,
@@ -70,18 +81,21 @@ pub fn advance<T: RealField + Copy>(
         let q0 = q + qdot * s0;
         let qm = q + qdot * (s0 + half);
         let q1 = q + qdot * (s0 + h);
-        let (v1, w1) = split(&base_twist(model, &pos, &att, &q0, qdot)?);
-        let a2 = exp_map(&att, &w1, half);
+        let (v1, k1) = split(&base_twist(model, &pos, &att, &q0, qdot)?);
+        let a2 = exp_map(&att, &k1, half);
         let (v2, w2) = split(&base_twist(model, &(pos + v1 * half), &a2, &qm, qdot)?);
-        let a3 = exp_map(&att, &w2, half);
+        let k2 = dexp_inv(&(k1 * half), &w2);
+        let a3 = exp_map(&att, &k2, half);
         let (v3, w3) = split(&base_twist(model, &(pos + v2 * half), &a3, &qm, qdot)?);
-        let a4 = exp_map(&att, &w3, h);
+        let k3 = dexp_inv(&(k2 * half), &w3);
+        let a4 = exp_map(&att, &k3, h);
         let (v4, w4) = split(&base_twist(model, &(pos + v3 * h), &a4, &q1, qdot)?);
+        let k4 = dexp_inv(&(k3 * h), &w4);
         let sixth = c::<T>(1.0 / 6.0);
         let two = c::<T>(2.0);
-        let w = (w1 + (w2 + w3) * two + w4) * sixth;
+        let k = (k1 + (k2 + k3) * two + k4) * sixth;
         let v = (v1 + (v2 + v3) * two + v4) * sixth;
-        att = exp_map(&att, &w, h);
+        att = exp_map(&att, &k, h);
         pos += v * h;
     }
     let pose = BasePose {

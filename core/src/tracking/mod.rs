@@ -15,8 +15,8 @@
 //! - [`limits`]: joint-rate scaling, a hard joint-angle guard, and the secondary task (a
 //!   pull toward the initial posture plus a repulsion from joint limits).
 //! - [`integrate`]: joints held at the commanded rate over a control period, the reacting
-//!   base integrated with RK4 sub-steps, attitude by the quaternion exponential map, base
-//!   twist `−Hb⁻¹·Hbm·q̇` at every stage (zero momentum).
+//!   base integrated with Runge–Kutta–Munthe-Kaas (order 4) sub-steps, attitude by the
+//!   quaternion exponential map, base twist `−Hb⁻¹·Hbm·q̇` at every stage (zero momentum).
 //! - [`tracker`]: the closed loop, one control period per call to [`Tracker::step`]. The host
 //!   drives it segment by segment and records the returned [`Sample`]s.
 //!

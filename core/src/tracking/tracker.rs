@@ -33,7 +33,7 @@ pub const REFERENCE_LAMBDA_MAX: f64 = 0.05;
 pub struct TrackerConfig<T> {
     /// Control period (s).
     pub dt: T,
-    /// RK4 sub-steps of the base per period (>= 1).
+    /// RKMK4 sub-steps of the base per period (>= 1).
     pub substeps: u8,
     /// Peak end-effector reference speed (m/s).
     pub speed: T,
@@ -56,13 +56,13 @@ pub struct TrackerConfig<T> {
 }
 
 impl<T: RealField + Copy> TrackerConfig<T> {
-    /// The project's values (docs/tracking.md): 100 Hz control, 4 base sub-steps, 5 cm/s peak
+    /// The project's values (docs/tracking.md): 100 Hz control, 1 RKMK4 base sub-step, 5 cm/s peak
     /// speed, `K = 20/s`, damping `w0 = 0.05 m³`, `λ_max = 0.05 m`, 0.1 rad/s on every
     /// joint, guard 2°, repulsion zone 15°, posture gain 0.1/s, abort at 5 cm.
     pub fn reference() -> Self {
         Self {
             dt: c(0.01),
-            substeps: 4,
+            substeps: 1,
             speed: c(0.05),
             gain: c(20.0),
             damping_w0: c(REFERENCE_W0),
@@ -127,6 +127,8 @@ pub struct Sample<T: nalgebra::Scalar> {
     pub reference: Vector3<T>,
     /// `|reference − position|` (m).
     pub error: T,
+    /// Commanded end-effector velocity `ẋ_c` (feed-forward plus feedback, m/s).
+    pub command: Vector3<T>,
     /// Momentum residual `Hb·[v_b; ω_b] + Hbm·q̇` (`[P; L_b]`, kg·m/s and kg·m²/s).
     pub momentum: Vector6<T>,
     /// The arm's momentum with the base held, `Hbm·q̇` (the scale of `momentum`).
@@ -284,6 +286,7 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
             position: x,
             reference: r0,
             error,
+            command: xdot,
             momentum,
             arm_momentum,
             manipulability: s.manipulability,

@@ -54,6 +54,9 @@ pub struct TrackArgs {
     /// Control period (s).
     #[arg(long, default_value_t = 0.01)]
     pub dt: f64,
+    /// RKMK4 sub-steps of the base per control period.
+    #[arg(long, default_value_t = 1)]
+    pub substeps: u8,
     /// Time held at the goal after the last segment (s).
     #[arg(long, default_value_t = 2.0)]
     pub hold: f64,
@@ -386,6 +389,7 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
     let mut config = TrackerConfig::<f64>::reference();
     config.speed = a.speed;
     config.dt = a.dt;
+    config.substeps = a.substeps;
     if config.gain * config.dt > 1.0 {
         config.gain = 1.0 / config.dt;
     }
