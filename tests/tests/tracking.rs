@@ -394,3 +394,29 @@ fn base_integration_converges_at_fourth_order() {
         "not fourth order: {e2} {e4} {e8}"
     );
 }
+
+#[test]
+fn the_tracker_also_runs_in_f32() {
+    let m64 = reference_model();
+    let m: Model<f32> = m64.cast().unwrap();
+    let base = BasePose::identity();
+    let a = Vector3::new(2.2f32, -0.3, 1.1);
+    let b = Vector3::new(2.0f32, 0.3, 0.8);
+    let home: JointVector<f32> = home().map(|x| x as f32);
+    let mut icfg = InitialConfig::<f32>::reference();
+    icfg.tolerance = 1e-5;
+    let init = solve_initial(&m, &base, &home, &a, &icfg).unwrap();
+    let mut t = Tracker::new(&m, TrackerConfig::reference(), init.q, base).unwrap();
+    t.line_to(a, b).unwrap();
+    let mut max_error = 0.0f32;
+    for _ in 0..t.segment_steps() {
+        max_error = max_error.max(t.step().unwrap().error);
+    }
+    t.set_segment(Segment::hold(b, 1.0).unwrap());
+    for _ in 0..t.segment_steps() {
+        max_error = max_error.max(t.step().unwrap().error);
+    }
+    let end = (m.forward(&t.base(), &t.q()).end_effector.position - b).norm();
+    println!("f32 straight segment: max error {max_error:.3e} m, final {end:.3e} m");
+    assert!(max_error <= 1e-3 && end <= 1e-4, "{max_error} {end}");
+}
