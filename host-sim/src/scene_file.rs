@@ -47,8 +47,9 @@ pub struct Workspace {
 impl Workspace {
     /// The placement of the paper scene (`scenes/paper.toml`), also used by a scene without
     /// a `[workspace]` table: 0.05 m per unit; scene x → inertial y, scene y → inertial z,
-    /// scene z → inertial x; scene origin at (2.05, −0.55, 0.55) m. The paper's path then
-    /// lies 2.1–2.6 m from the shoulder (reach 3.16 m), with the elbow well bent (docs/tracking.md).
+    /// scene z → inertial x; scene origin at (2.05, −0.55, 0.55) m. The paper's planned paths
+    /// then lie 2.1–2.3 m from the shoulder (reach 3.16 m) and the whole box within 2.83 m,
+    /// with the elbow bent 85–93° (docs/tracking.md).
     pub const PAPER: Workspace = Workspace {
         scale: 0.05,
         origin: [2.05, -0.55, 0.55],

@@ -166,8 +166,10 @@ fn core_error(scene: &SceneFile, e: &TrackError) -> CliError {
     }
 }
 
-/// Tracks `path` (scene units) placed by `workspace` with the default tracker settings but
-/// `speed`, `dt`; holds `hold` seconds at the end. The library entry point of `track`.
+/// Places `path` (scene units) by `workspace`, checks it against `reach_fraction` of the
+/// reach, solves the initial configuration from [`HOME_POSE_DEG`] with the base held at the
+/// origin, tracks every segment with `config`, and holds `hold` seconds at the goal. The
+/// library entry point of `track`; every failure is bad input (exit 2).
 #[allow(clippy::too_many_arguments)]
 pub fn track_path(
     model: &Model<f64>,
