@@ -6,6 +6,7 @@ pub mod kinematics;
 pub mod model;
 pub mod plan;
 pub mod plot;
+pub mod track;
 pub mod verify;
 
 use std::process::ExitCode;
