@@ -181,8 +181,11 @@ impl Kernel for Fixed {
     #[inline(always)]
     fn detour_weight(tau: u16, x: u32) -> u64 {
         let frac = EXP2_FRAC_Q16.get((x & 63) as usize).copied().unwrap_or(0);
-        let w = (u64::from(tau) * u64::from(frac)) >> (x >> 6).min(63);
-        w.max(1)
+        // τ·frac < 2^32, so 32-bit arithmetic is exact; shifts of 32 or more give 0.
+        let p = u32::from(tau) * u32::from(frac);
+        let shift = x >> 6;
+        let w = if shift < 32 { p >> shift } else { 0 };
+        u64::from(w.max(1))
     }
 
     #[inline(always)]
@@ -198,7 +201,8 @@ impl Kernel for Fixed {
 
     #[inline(always)]
     fn add(a: u64, b: u64) -> u64 {
-        a.saturating_add(b)
+        // Every weight is below 2^48 and a decision has at most 56, so the sum cannot wrap.
+        a.wrapping_add(b)
     }
 
     #[inline(always)]

@@ -182,21 +182,34 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 /// only scales all weights of a decision alike (by 2^(−6), far above the weight floor).
 const DETOUR_BIAS: i32 = 6 * DETOUR_CODE_PER_HALVING as i32;
 
+/// Calls `f` for every set bit of `mask`, lowest first. Two 32-bit halves: the 64-bit
+/// bit tricks cost twice as much on a 32-bit core. At most 64 calls.
+#[inline(always)]
+fn for_each_bit(mask: u64, mut f: impl FnMut(usize)) {
+    let mut lo = mask as u32;
+    while lo != 0 {
+        f(lo.trailing_zeros() as usize);
+        lo &= lo - 1;
+    }
+    let mut hi = (mask >> 32) as u32;
+    while hi != 0 {
+        f(32 + hi.trailing_zeros() as usize);
+        hi &= hi - 1;
+    }
+}
+
 /// The set offset with the largest weight; ties go to the lowest offset.
 #[inline]
 fn argmax<K: Kernel>(mask: u64, weigh: impl Fn(usize) -> K::Weight) -> usize {
     let mut best_o = mask.trailing_zeros() as usize;
     let mut best_w = K::WEIGHT_ZERO;
-    let mut m = mask;
-    while m != 0 {
-        let o = m.trailing_zeros() as usize;
-        m &= m - 1;
+    for_each_bit(mask, |o| {
         let w = weigh(o);
         if w > best_w {
             best_w = w;
             best_o = o;
         }
-    }
+    });
     best_o
 }
 
@@ -212,17 +225,14 @@ fn roulette<K: Kernel, R: Rng>(
     let mut cum = [K::WEIGHT_ZERO; MAX_OFFSETS];
     let mut n = 0usize;
     let mut sum = K::WEIGHT_ZERO;
-    let mut m = mask;
-    while m != 0 && n < MAX_OFFSETS {
-        let o = m.trailing_zeros() as usize;
-        m &= m - 1;
+    for_each_bit(mask, |o| {
         sum = K::add(sum, weigh(o));
         if let (Some(slot), Some(c)) = (offs.get_mut(n), cum.get_mut(n)) {
             *slot = o as u8;
             *c = sum;
+            n += 1;
         }
-        n += 1;
-    }
+    });
     let first = mask.trailing_zeros() as usize;
     if sum.partial_cmp(&K::WEIGHT_ZERO) != Some(core::cmp::Ordering::Greater) {
         return first;

@@ -11,6 +11,10 @@ use crate::frame::Frame;
 /// Most offsets a window may have: the width of a stored move mask (7 bytes).
 pub const MAX_OFFSETS: usize = 56;
 
+/// Table slots per offset table: 64, so that an offset taken from a mask bit (`o & 63`) is
+/// provably in bounds and the hot loop carries no bounds checks.
+const SLOTS: usize = 64;
+
 /// Fractional bits of fixed-point lengths: a length `L` is stored as `L / d_max · 2^32`.
 pub const LENGTH_FRAC_BITS: u32 = 32;
 
@@ -18,15 +22,15 @@ pub const LENGTH_FRAC_BITS: u32 = 32;
 #[derive(Clone, Copy, Debug)]
 pub struct Offsets {
     count: u8,
-    dj: [i8; MAX_OFFSETS],
-    dk: [i8; MAX_OFFSETS],
-    delta: [i32; MAX_OFFSETS],
-    exact: [f64; MAX_OFFSETS],
-    single: [f32; MAX_OFFSETS],
-    fixed: [u64; MAX_OFFSETS],
-    inv_len: [u16; MAX_OFFSETS],
-    len_ratio: [u16; MAX_OFFSETS],
-    detour: [u16; MAX_OFFSETS],
+    dj: [i8; SLOTS],
+    dk: [i8; SLOTS],
+    delta: [i32; SLOTS],
+    exact: [f64; SLOTS],
+    single: [f32; SLOTS],
+    fixed: [u64; SLOTS],
+    inv_len: [u16; SLOTS],
+    len_ratio: [u16; SLOTS],
+    detour: [u16; SLOTS],
     d_max: f64,
 }
 
@@ -35,15 +39,15 @@ impl Offsets {
     pub const fn new() -> Self {
         Offsets {
             count: 0,
-            dj: [0; MAX_OFFSETS],
-            dk: [0; MAX_OFFSETS],
-            delta: [0; MAX_OFFSETS],
-            exact: [0.0; MAX_OFFSETS],
-            single: [0.0; MAX_OFFSETS],
-            fixed: [0; MAX_OFFSETS],
-            inv_len: [0; MAX_OFFSETS],
-            len_ratio: [0; MAX_OFFSETS],
-            detour: [0; MAX_OFFSETS],
+            dj: [0; SLOTS],
+            dk: [0; SLOTS],
+            delta: [0; SLOTS],
+            exact: [0.0; SLOTS],
+            single: [0.0; SLOTS],
+            fixed: [0; SLOTS],
+            inv_len: [0; SLOTS],
+            len_ratio: [0; SLOTS],
+            detour: [0; SLOTS],
             // Zero, so that an unbuilt grid is all-zero bytes (it lands in .bss, not flash).
             d_max: 0.0,
         }
@@ -100,45 +104,45 @@ impl Offsets {
     #[inline]
     pub fn step(&self, o: usize) -> (i32, i32) {
         (
-            i32::from(self.dj.get(o).copied().unwrap_or(0)),
-            i32::from(self.dk.get(o).copied().unwrap_or(0)),
+            i32::from(self.dj.get(o & (SLOTS - 1)).copied().unwrap_or(0)),
+            i32::from(self.dk.get(o & (SLOTS - 1)).copied().unwrap_or(0)),
         )
     }
 
     /// Dense-index difference of offset `o` (next plane included).
     #[inline]
     pub fn delta(&self, o: usize) -> i32 {
-        self.delta.get(o).copied().unwrap_or(0)
+        self.delta.get(o & (SLOTS - 1)).copied().unwrap_or(0)
     }
 
     /// Exact move length of offset `o`.
     #[inline]
     pub fn exact(&self, o: usize) -> f64 {
-        self.exact.get(o).copied().unwrap_or(0.0)
+        self.exact.get(o & (SLOTS - 1)).copied().unwrap_or(0.0)
     }
 
     /// Move length of offset `o` in `f32` (the reference kernel).
     #[inline]
     pub fn single(&self, o: usize) -> f32 {
-        self.single.get(o).copied().unwrap_or(0.0)
+        self.single.get(o & (SLOTS - 1)).copied().unwrap_or(0.0)
     }
 
     /// Move length of offset `o` in fixed point ([`LENGTH_FRAC_BITS`]).
     #[inline]
     pub fn fixed(&self, o: usize) -> u64 {
-        self.fixed.get(o).copied().unwrap_or(0)
+        self.fixed.get(o & (SLOTS - 1)).copied().unwrap_or(0)
     }
 
     /// `d_min / D(o)` in Q16 (at most 65535): the distance part of η = S / (D·Q).
     #[inline]
     pub fn inv_len(&self, o: usize) -> u16 {
-        self.inv_len.get(o).copied().unwrap_or(0)
+        self.inv_len.get(o & (SLOTS - 1)).copied().unwrap_or(0)
     }
 
     /// `D(o) / d_max` in Q16: the distance part of the paper's literal H = D·S·Q.
     #[inline]
     pub fn len_ratio(&self, o: usize) -> u16 {
-        self.len_ratio.get(o).copied().unwrap_or(0)
+        self.len_ratio.get(o & (SLOTS - 1)).copied().unwrap_or(0)
     }
 
     /// Fills the [`Offsets::detour`] table for sharpness `lambda` (e-folds per plane step
@@ -158,7 +162,7 @@ impl Offsets {
     /// `e^(−λ·D/h0)`. 0 on other grids.
     #[inline]
     pub fn detour(&self, o: usize) -> u16 {
-        self.detour.get(o).copied().unwrap_or(0)
+        self.detour.get(o & (SLOTS - 1)).copied().unwrap_or(0)
     }
 
     /// Converts a fixed-point length back to world units.
