@@ -18,6 +18,8 @@
 //!    run to completion.
 //! 6. [`optimum`]: the exact grid optimum by dynamic programming over the planes.
 //! 7. [`path`]: grid paths, their exact lengths and the stable hash printed by every tool.
+//! 8. [`smooth`]: path post-processing off the grid: shortcutting and continuous relaxation
+//!    of a valid path into a shorter one, valid under the same exact segment test.
 //!
 //! Beside the planner, [`kinematics`] models the free-floating S-R-S arm: forward
 //! kinematics, the fixed-base Jacobian, the momentum matrices and the Generalized Jacobian
@@ -38,3 +40,4 @@ pub mod optimum;
 pub mod path;
 pub mod reference;
 pub mod scene;
+pub mod smooth;

@@ -161,6 +161,16 @@ impl Outcome {
 
 /// Runs one request on a prepared scene.
 pub fn run(p: &Prepared, req: &Request) -> Result<Outcome, CliError> {
+    run_inner(p, req, None)
+}
+
+/// [`run`], also copying the candidate move sequences for smoothing into `population`
+/// (the best path first, then the last iteration's ants; the optimum's own moves).
+fn run_inner(
+    p: &Prepared,
+    req: &Request,
+    population: Option<&mut Vec<Vec<u8>>>,
+) -> Result<Outcome, CliError> {
     let t = Instant::now();
     let (path, best_iteration, history) = match (req.method, req.kernel) {
         (Method::Optimal, _) => {
@@ -170,8 +180,8 @@ pub fn run(p: &Prepared, req: &Request) -> Result<Outcome, CliError> {
                 .map_err(|e| CliError::input(format!("{}: {e}", p.file.path.display())))?;
             (path, 0, Vec::new())
         }
-        (m, KernelChoice::Fixed) => colony_run::<Fixed>(p, m, req)?,
-        (m, KernelChoice::F32) => colony_run::<Float>(p, m, req)?,
+        (m, KernelChoice::Fixed) => colony_run::<Fixed>(p, m, req, population)?,
+        (m, KernelChoice::F32) => colony_run::<Float>(p, m, req, population)?,
     };
     let millis = t.elapsed().as_secs_f64() * 1e3;
     Ok(Outcome {
@@ -204,6 +214,7 @@ fn colony_run<K: Kernel>(
     p: &Prepared,
     method: Method,
     req: &Request,
+    population: Option<&mut Vec<Vec<u8>>>,
 ) -> Result<(HostPath, u32, Vec<f64>), CliError> {
     // About 0.3 MB: on the heap, not on a rayon worker's stack.
     let mut colony = Box::new(HostColonyOf::<K>::new());
@@ -224,6 +235,11 @@ fn colony_run<K: Kernel>(
     let path: HostPath = colony
         .best_path(&p.grid)
         .ok_or_else(|| CliError::internal("the best path is not a valid grid path"))?;
+    if let Some(pop) = population {
+        pop.clear();
+        pop.push(best.moves.to_vec());
+        pop.extend(colony.ant_paths().map(<[u8]>::to_vec));
+    }
     Ok((path, iteration, colony.history().to_vec()))
 }
 
@@ -261,3 +277,69 @@ pub fn path_is_valid(p: &Prepared, o: &Outcome) -> bool {
     let clear = pts.windows(2).all(|w| scene.segment_is_clear(&w[0], &w[1]));
     ends && steps && free && clear && coords.len() == frame.dims()[0] as usize
 }
+
+/// How many distinct candidate paths `--smooth` smooths (the shortest by grid length).
+pub const SMOOTH_CANDIDATES: usize = 4;
+
+/// A smoothed path (`plan --smooth`, `bench`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SmoothOutcome {
+    /// World waypoints, start first, goal last.
+    pub world: Vec<[f64; 3]>,
+    /// Euclidean length.
+    pub length: f64,
+    /// Grid-length rank (0 = shortest) of the candidate the result came from.
+    pub rank: usize,
+    /// Distinct candidates smoothed.
+    pub candidates: usize,
+    /// Wall time of the smoothing alone, milliseconds.
+    pub millis: f64,
+}
+
+/// Runs `req`, then smooths its result (SPEC §7 `--smooth`): for a colony the
+/// [`SMOOTH_CANDIDATES`] shortest distinct paths among its best path and the last
+/// iteration's ants, for the optimum its path; the shortest smoothed path is kept.
+pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutcome), CliError> {
+    use spacearm_core::smooth::{SmoothConfig, smooth, smooth_best_of};
+    let mut population = Vec::new();
+    let out = run_inner(p, req, Some(&mut population))?;
+    let t = Instant::now();
+    let config = SmoothConfig::new();
+    let bad = |e: spacearm_core::smooth::SmoothError| {
+        CliError::internal(format!("smoothing failed: {e}"))
+    };
+    let (smoothed, rank, candidates) = if population.is_empty() {
+        let s: spacearm_core::smooth::Smoothed<SMOOTH_WAYPOINTS> =
+            smooth(&p.file.scene, &out.world, &config).map_err(bad)?;
+        (s, 0, 1)
+    } else {
+        let mut distinct: Vec<&[u8]> = Vec::new();
+        for m in &population {
+            if !distinct.contains(&m.as_slice()) {
+                distinct.push(m);
+            }
+        }
+        let (s, rank) = smooth_best_of::<_, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CANDIDATES>(
+            &p.file.scene,
+            &p.grid,
+            population.iter().map(Vec::as_slice),
+            &config,
+        )
+        .map_err(bad)?;
+        (s, rank, distinct.len().min(SMOOTH_CANDIDATES))
+    };
+    let millis = t.elapsed().as_secs_f64() * 1e3;
+    Ok((
+        out,
+        SmoothOutcome {
+            world: smoothed.points().to_vec(),
+            length: smoothed.length(),
+            rank,
+            candidates,
+            millis,
+        },
+    ))
+}
+
+/// Waypoint capacity of a smoothed path on the host (the host grid's longest path).
+pub const SMOOTH_WAYPOINTS: usize = spacearm_core::reference::HOST_MOVES + 1;

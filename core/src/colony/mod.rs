@@ -280,6 +280,21 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         self.state == State::Done
     }
 
+    /// The move sequences of the latest iteration's ants, in ant order (empty before the
+    /// first iteration). Read-only, for post-processing such as smoothing the best few
+    /// distinct paths of the population (see [`crate::smooth`]).
+    pub fn ant_paths(&self) -> impl Iterator<Item = &[u8]> + '_ {
+        let ants = if self.iter == 0 {
+            0
+        } else {
+            usize::from(self.config.ants).min(A)
+        };
+        self.paths
+            .iter()
+            .take(ants)
+            .map(|p| p.get(..self.moves).unwrap_or(&[]))
+    }
+
     fn progress(&self) -> Progress {
         Progress {
             iteration: self.iter,

@@ -4,7 +4,9 @@ use super::ColonyFlags;
 use crate::cli::CommonFlags;
 use crate::error::CliError;
 use crate::output::{Mode, Report, points_json};
-use crate::planner::{Method, Prepared, Request, config_for, path_is_valid, run as run_plan};
+use crate::planner::{
+    Method, Prepared, Request, config_for, path_is_valid, run as run_plan, run_smoothed,
+};
 use crate::scene_file::SceneFile;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -21,6 +23,9 @@ pub struct PlanArgs {
     /// Seed; default: the scene file's `[aco] seed` (else 1).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Also smooth the path off the grid (adds `smoothed_path` and `smoothed_length`).
+    #[arg(long)]
+    pub smooth: bool,
     /// Colony options.
     #[command(flatten)]
     pub colony: ColonyFlags,
@@ -48,10 +53,15 @@ pub fn run(a: &PlanArgs) -> Result<Report, CliError> {
         kernel: a.colony.kernel,
         seed,
     };
-    let out = run_plan(&prepared, &req)?;
+    let (out, smoothed) = if a.smooth {
+        let (o, s) = run_smoothed(&prepared, &req)?;
+        (o, Some(s))
+    } else {
+        (run_plan(&prepared, &req)?, None)
+    };
     let valid = path_is_valid(&prepared, &out);
     let is_colony = a.algorithm != Method::Optimal;
-    let json = json!({
+    let mut json = json!({
         "scene": prepared.file.name,
         "algorithm": a.algorithm.name(),
         "seed": seed,
@@ -67,6 +77,13 @@ pub fn run(a: &PlanArgs) -> Result<Report, CliError> {
         "live_points": prepared.stats.live,
         "elapsed_ms": out.millis,
     });
+    if let (Some(s), Some(obj)) = (&smoothed, json.as_object_mut()) {
+        obj.insert("smoothed_path".into(), points_json(&s.world));
+        obj.insert("smoothed_length".into(), json!(s.length));
+        obj.insert("smoothed_candidates".into(), json!(s.candidates));
+        obj.insert("smoothed_from_rank".into(), json!(s.rank));
+        obj.insert("smooth_ms".into(), json!(s.millis));
+    }
     let mut text = String::new();
     let s = &prepared.stats;
     let dims = prepared.grid.frame().map_or([0; 3], |f| f.dims());
@@ -102,6 +119,23 @@ pub fn run(a: &PlanArgs) -> Result<Report, CliError> {
         .map(|p| format!("({}, {}, {})", fmt_num(p[0]), fmt_num(p[1]), fmt_num(p[2])))
         .collect();
     let _ = writeln!(text, "path       {}", pts.join(" -> "));
+    if let Some(s) = &smoothed {
+        let _ = writeln!(
+            text,
+            "smoothed   {:.4} ({} waypoints; best of {} distinct paths, from rank {}; {:.3} ms)",
+            s.length,
+            s.world.len(),
+            s.candidates,
+            s.rank + 1,
+            s.millis
+        );
+        let pts: Vec<String> = s
+            .world
+            .iter()
+            .map(|p| format!("({}, {}, {})", fmt_num(p[0]), fmt_num(p[1]), fmt_num(p[2])))
+            .collect();
+        let _ = writeln!(text, "smoothed   {}", pts.join(" -> "));
+    }
     Ok(Report { json, text })
 }
 
