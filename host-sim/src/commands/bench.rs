@@ -7,7 +7,7 @@ use super::ColonyFlags;
 use crate::cli::CommonFlags;
 use crate::error::CliError;
 use crate::output::{Mode, Report};
-use crate::planner::{Method, Outcome, Prepared, Request, config_for, run as run_plan};
+use crate::planner::{Method, Outcome, Prepared, Request, SmoothOutcome, config_for, run_smoothed};
 use crate::scene_file::SceneFile;
 use crate::stats::Summary;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -44,34 +44,121 @@ pub fn run(a: &BenchArgs) -> Result<Report, CliError> {
     let mut file = SceneFile::load(&a.scene)?;
     a.colony.apply(&mut file);
     let p = Prepared::new(file, a.colony.heuristic)?;
-    let optimal = timed_optimum(&p)?;
+    let (optimal, optimal_smoothed) = timed_optimum(&p)?;
     let bar = progress(a, 2 * a.runs);
     let mut rows = Vec::new();
+    let mut smoothed_rows = Vec::new();
     for method in [Method::Improved, Method::Classic] {
         let outcomes = batch(&p, method, a, &bar)?;
-        let runs: Vec<(f64, f64)> = outcomes.iter().map(|o| (o.length, o.millis)).collect();
+        let runs: Vec<(f64, f64)> = outcomes.iter().map(|(o, _)| (o.length, o.millis)).collect();
         let summary =
             Summary::of(&runs, optimal.length).ok_or_else(|| CliError::internal("no runs"))?;
         rows.push((method, summary));
+        let smooth: Vec<(f64, f64)> = outcomes.iter().map(|(_, s)| (s.length, s.millis)).collect();
+        let total = outcomes
+            .iter()
+            .map(|(o, s)| o.millis + s.millis)
+            .sum::<f64>()
+            / outcomes.len().max(1) as f64;
+        let summary = Summary::of(&smooth, optimal_smoothed.length)
+            .ok_or_else(|| CliError::internal("no runs"))?;
+        smoothed_rows.push((method, summary, total));
     }
     bar.finish_and_clear();
-    Ok(report(a, &p, &optimal, &rows))
+    let mut r = report(a, &p, &optimal, &rows);
+    add_smoothed(&mut r, &optimal, &optimal_smoothed, &smoothed_rows);
+    Ok(r)
 }
 
-/// The optimum, timed over a few repetitions (it is fast and deterministic).
-fn timed_optimum(p: &Prepared) -> Result<Outcome, CliError> {
+/// Smoothed lengths beside the grid lengths: the `"smoothed"` key and a second table.
+fn add_smoothed(
+    r: &mut Report,
+    opt: &Outcome,
+    opt_s: &SmoothOutcome,
+    rows: &[(Method, Summary, f64)],
+) {
+    let mut algorithms = serde_json::Map::new();
+    for (m, s, total) in rows {
+        algorithms.insert(
+            m.name().to_string(),
+            json!({
+                "mean": s.mean,
+                "min": s.min,
+                "max": s.max,
+                "std": s.std,
+                "mean_smooth_ms": s.mean_time_ms,
+                "mean_total_ms": total,
+            }),
+        );
+    }
+    algorithms.insert(
+        "optimal".to_string(),
+        json!({
+            "length": opt_s.length,
+            "smooth_ms": opt_s.millis,
+            "total_ms": opt.millis + opt_s.millis,
+        }),
+    );
+    if let Some(obj) = r.json.as_object_mut() {
+        obj.insert(
+            "smoothed".into(),
+            json!({ "candidates": crate::planner::SMOOTH_CANDIDATES, "algorithms": algorithms }),
+        );
+    }
+    let t = &mut r.text;
+    let _ = writeln!(t);
+    let _ = writeln!(
+        t,
+        "smoothed off the grid (colonies: best of the {} shortest distinct paths of each run)",
+        crate::planner::SMOOTH_CANDIDATES
+    );
+    let _ = writeln!(
+        t,
+        "{:<10} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9}",
+        "algorithm", "mean", "best", "worst", "std", "ms/smooth", "ms/total"
+    );
+    for (m, s, total) in rows {
+        let _ = writeln!(
+            t,
+            "{:<10} {:>9.4} {:>9.4} {:>9.4} {:>8.4} {:>9.3} {:>9.3}",
+            m.name(),
+            s.mean,
+            s.min,
+            s.max,
+            s.std,
+            s.mean_time_ms,
+            total
+        );
+    }
+    let _ = writeln!(
+        t,
+        "{:<10} {:>9.4} {:>9} {:>9} {:>8} {:>9.3} {:>9.3}",
+        "optimum",
+        opt_s.length,
+        "-",
+        "-",
+        "-",
+        opt_s.millis,
+        opt.millis + opt_s.millis
+    );
+}
+
+/// The optimum and its smoothed path, each timed over a few repetitions (both are fast
+/// and deterministic).
+fn timed_optimum(p: &Prepared) -> Result<(Outcome, SmoothOutcome), CliError> {
     let req = Request {
         method: Method::Optimal,
         config: p.file.improved,
         kernel: Default::default(),
         seed: 0,
     };
-    let mut best = run_plan(p, &req)?;
+    let (mut best, mut smooth) = run_smoothed(p, &req)?;
     for _ in 0..4 {
-        let again = run_plan(p, &req)?;
+        let (again, again_s) = run_smoothed(p, &req)?;
         best.millis = best.millis.min(again.millis);
+        smooth.millis = smooth.millis.min(again_s.millis);
     }
-    Ok(best)
+    Ok((best, smooth))
 }
 
 fn batch(
@@ -79,7 +166,7 @@ fn batch(
     method: Method,
     a: &BenchArgs,
     bar: &ProgressBar,
-) -> Result<Vec<Outcome>, CliError> {
+) -> Result<Vec<(Outcome, SmoothOutcome)>, CliError> {
     let config = config_for(&p.file, method);
     (1..=a.runs)
         .into_par_iter()
@@ -90,7 +177,7 @@ fn batch(
                 kernel: a.colony.kernel,
                 seed,
             };
-            let out = run_plan(p, &req);
+            let out = run_smoothed(p, &req);
             bar.inc(1);
             out
         })

@@ -1,0 +1,417 @@
+//! Path smoothing (issue 8): every smoothed path is checked by an independent geometry
+//! written here (face planes recomputed from the raw vertex lists by brute force over vertex
+//! triples, inflated by the clearance, a closed Cyrus–Beck clip, and dense point sampling),
+//! never by the core's `intersects_segment`.
+
+use host_sim::planner::{
+    HeuristicChoice, Method, Prepared, Request, SMOOTH_WAYPOINTS, run, run_smoothed,
+};
+use host_sim::scene_file::SceneFile;
+use spacearm_core::reference::{SmallColony, SmallGrid, paper_scene};
+use spacearm_core::scene::{MainAxis, Scene, SceneParams};
+use spacearm_core::smooth::{
+    SmoothConfig, SmoothError, Smoothed, polyline_length, smooth, smooth_best_of,
+};
+use std::path::{Path, PathBuf};
+
+type P3 = [f64; 3];
+
+fn sub(a: P3, b: P3) -> P3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn dot(a: P3, b: P3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross(a: P3, b: P3) -> P3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn dist(a: P3, b: P3) -> f64 {
+    dot(sub(a, b), sub(a, b)).sqrt()
+}
+
+/// An inflated convex hull as half-spaces `n·p <= d` (unit `n`).
+struct Hull {
+    planes: Vec<(P3, f64)>,
+}
+
+impl Hull {
+    /// Every plane through three vertices with all vertices on one side is a face plane
+    /// (duplicates from coplanar quadruples are merged), pushed out by `clearance`.
+    fn new(verts: &[P3], clearance: f64) -> Hull {
+        let mut planes: Vec<(P3, f64)> = Vec::new();
+        let n = verts.len();
+        for i in 0..n {
+            for j in i + 1..n {
+                for k in j + 1..n {
+                    let c = cross(sub(verts[j], verts[i]), sub(verts[k], verts[i]));
+                    let len = dot(c, c).sqrt();
+                    if len < 1e-9 {
+                        continue;
+                    }
+                    let mut nrm = [c[0] / len, c[1] / len, c[2] / len];
+                    let mut d = dot(nrm, verts[i]);
+                    let side: Vec<f64> = verts.iter().map(|v| dot(nrm, *v) - d).collect();
+                    let above = side.iter().any(|s| *s > 1e-9);
+                    let below = side.iter().any(|s| *s < -1e-9);
+                    if above && below {
+                        continue;
+                    }
+                    if above {
+                        nrm = [-nrm[0], -nrm[1], -nrm[2]];
+                        d = -d;
+                    }
+                    let dup = planes
+                        .iter()
+                        .any(|(m, e)| dist(*m, nrm) < 1e-9 && (e - d).abs() < 1e-9);
+                    if !dup {
+                        planes.push((nrm, d));
+                    }
+                }
+            }
+        }
+        assert!(planes.len() >= 4, "degenerate hull");
+        Hull {
+            planes: planes
+                .into_iter()
+                .map(|(n, d)| (n, d + clearance))
+                .collect(),
+        }
+    }
+
+    fn contains(&self, p: P3) -> bool {
+        self.planes.iter().all(|(n, d)| dot(*n, p) <= *d)
+    }
+
+    /// Closed segment test by clipping [0, 1] against every half-space.
+    fn touches(&self, a: P3, b: P3) -> bool {
+        let dir = sub(b, a);
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (n, d) in &self.planes {
+            let num = d - dot(*n, a);
+            let den = dot(*n, dir);
+            if den == 0.0 {
+                if num < 0.0 {
+                    return false;
+                }
+            } else if den > 0.0 {
+                t1 = t1.min(num / den);
+            } else {
+                t0 = t0.max(num / den);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// The independent world: inflated hulls and bounds.
+struct World {
+    hulls: Vec<Hull>,
+    min: P3,
+    max: P3,
+}
+
+impl World {
+    fn of(scene: &Scene) -> World {
+        let p = scene.params();
+        World {
+            hulls: scene
+                .obstacles()
+                .iter()
+                .map(|o| {
+                    let v: Vec<P3> = o.shape.vertices().iter().map(|v| [v.x, v.y, v.z]).collect();
+                    Hull::new(&v, p.clearance)
+                })
+                .collect(),
+            min: p.bounds_min,
+            max: p.bounds_max,
+        }
+    }
+
+    /// Valid: inside the bounds (1e-9 tolerance), no segment touches an inflated hull, and
+    /// no sample along any segment is inside one.
+    fn check(&self, pts: &[P3]) -> Result<(), String> {
+        for (i, p) in pts.iter().enumerate() {
+            for c in 0..3 {
+                if !(p[c] >= self.min[c] - 1e-9 && p[c] <= self.max[c] + 1e-9) {
+                    return Err(format!("point {i} {p:?} outside the bounds"));
+                }
+            }
+        }
+        for (i, w) in pts.windows(2).enumerate() {
+            for (h, hull) in self.hulls.iter().enumerate() {
+                if hull.touches(w[0], w[1]) {
+                    return Err(format!("segment {i} touches obstacle {h}"));
+                }
+                for s in 0..=256 {
+                    let t = s as f64 / 256.0;
+                    let q = [
+                        w[0][0] + (w[1][0] - w[0][0]) * t,
+                        w[0][1] + (w[1][1] - w[0][1]) * t,
+                        w[0][2] + (w[1][2] - w[0][2]) * t,
+                    ];
+                    if hull.contains(q) {
+                        return Err(format!("segment {i} sample {s} inside obstacle {h}"));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn scene_files() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    assert!(v.len() >= 3);
+    v
+}
+
+fn prepared(path: &Path) -> Prepared {
+    Prepared::new(SceneFile::load(path).unwrap(), HeuristicChoice::Ratio).unwrap()
+}
+
+fn request(p: &Prepared, method: Method, seed: u64) -> Request {
+    Request {
+        method,
+        config: p.file.improved,
+        kernel: Default::default(),
+        seed,
+    }
+}
+
+fn same_bits(a: &[P3], b: &[P3]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(p, q)| p.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits()))
+}
+
+#[test]
+fn checker_rejects_a_corner_cut_and_accepts_a_detour() {
+    let scene = paper_scene().unwrap();
+    let w = World::of(&scene);
+    assert_eq!(w.hulls.len(), 3);
+    assert!(w.hulls.iter().all(|h| h.planes.len() == 6));
+    // The straight line S -> G crosses the obstacles.
+    assert!(w.check(&[[1.0, 4.0, 2.0], [21.0, 14.0, 1.0]]).is_err());
+    // High above everything is free.
+    assert!(
+        w.check(&[
+            [1.0, 4.0, 2.0],
+            [1.0, 4.0, 10.0],
+            [21.0, 14.0, 10.0],
+            [21.0, 14.0, 1.0]
+        ])
+        .is_ok()
+    );
+}
+
+#[test]
+fn smoothed_paths_are_valid_shorter_and_keep_their_end_points() {
+    for path in scene_files() {
+        let p = prepared(&path);
+        let world = World::of(&p.file.scene);
+        for (method, seed) in [
+            (Method::Optimal, 0),
+            (Method::Improved, 1),
+            (Method::Improved, 2),
+            (Method::Classic, 1),
+        ] {
+            let (out, s) = run_smoothed(&p, &request(&p, method, seed)).unwrap();
+            let name = format!("{} {} seed {seed}", p.file.name, method.name());
+            world
+                .check(&out.world)
+                .unwrap_or_else(|e| panic!("{name}: grid path: {e}"));
+            world
+                .check(&s.world)
+                .unwrap_or_else(|e| panic!("{name}: smoothed path: {e}"));
+            assert!(
+                s.length <= out.length,
+                "{name}: smoothed {} longer than the grid path {}",
+                s.length,
+                out.length
+            );
+            let recomputed: f64 = s.world.windows(2).map(|w| dist(w[0], w[1])).sum();
+            assert!((recomputed - s.length).abs() <= 1e-12 * s.length, "{name}");
+            assert!(
+                same_bits(&s.world[..1], &out.world[..1]),
+                "{name}: start moved"
+            );
+            assert!(
+                same_bits(
+                    &s.world[s.world.len() - 1..],
+                    &out.world[out.world.len() - 1..]
+                ),
+                "{name}: goal moved"
+            );
+            println!(
+                "{name}: grid {:.6} -> smoothed {:.6} ({} waypoints)",
+                out.length,
+                s.length,
+                s.world.len()
+            );
+        }
+    }
+}
+
+#[test]
+fn a_free_straight_line_is_returned_exactly() {
+    let params = SceneParams {
+        main_axis: MainAxis::X,
+        bounds_min: [0.0, 0.0, 0.0],
+        bounds_max: [10.0, 6.0, 6.0],
+        spacing: [1.0, 1.0, 1.0],
+        window: [2, 2],
+        clearance: 0.2,
+        start: [0.0, 1.0, 1.0],
+        goal: [10.0, 4.0, 3.0],
+    };
+    // A box well away from the line.
+    let obstacle: [[f64; 3]; 8] = [
+        [4., 4.5, 0.],
+        [6., 4.5, 0.],
+        [4., 6., 0.],
+        [6., 6., 0.],
+        [4., 4.5, 1.],
+        [6., 4.5, 1.],
+        [4., 6., 1.],
+        [6., 6., 1.],
+    ];
+    let scene: Scene = Scene::new_checked(params, &[&obstacle]).unwrap();
+    let mut grid = Box::new(SmallGrid::new());
+    grid.build(&scene, Default::default()).unwrap();
+    let mut opt = Box::new(spacearm_core::reference::SmallOptimum::new());
+    let path: spacearm_core::reference::SmallPath = opt.solve(&grid).unwrap();
+    let pts: Vec<P3> = path
+        .points()
+        .iter()
+        .map(|&g| {
+            let w = grid.world(g);
+            [w.x, w.y, w.z]
+        })
+        .collect();
+    assert!(pts.len() > 2, "the grid path is a staircase");
+    let s: Smoothed<64> = smooth(&scene, &pts, &SmoothConfig::new()).unwrap();
+    assert!(same_bits(s.points(), &[params.start, params.goal]));
+    assert_eq!(
+        s.length().to_bits(),
+        dist(params.start, params.goal).to_bits()
+    );
+    assert!(World::of(&scene).check(s.points()).is_ok());
+}
+
+#[test]
+fn repeated_runs_are_bit_identical() {
+    for path in scene_files() {
+        let p = prepared(&path);
+        for (method, seed) in [(Method::Optimal, 0), (Method::Improved, 3)] {
+            let (o1, s1) = run_smoothed(&p, &request(&p, method, seed)).unwrap();
+            let (o2, s2) = run_smoothed(&p, &request(&p, method, seed)).unwrap();
+            assert!(o1.same_bits(&o2));
+            // Smoothing does not change the plan itself.
+            assert!(o1.same_bits(&run(&p, &request(&p, method, seed)).unwrap()));
+            assert!(same_bits(&s1.world, &s2.world), "{}", p.file.name);
+            assert_eq!(s1.length.to_bits(), s2.length.to_bits());
+            assert_eq!(s1.rank, s2.rank);
+        }
+        // The core entry point on its own.
+        let o = run(&p, &request(&p, Method::Optimal, 0)).unwrap();
+        let a: Smoothed<SMOOTH_WAYPOINTS> =
+            smooth(&p.file.scene, &o.world, &SmoothConfig::new()).unwrap();
+        let b: Smoothed<SMOOTH_WAYPOINTS> =
+            smooth(&p.file.scene, &o.world, &SmoothConfig::new()).unwrap();
+        assert!(same_bits(a.points(), b.points()));
+        assert_eq!(a.length().to_bits(), b.length().to_bits());
+    }
+}
+
+/// Measured: the smoothed grid optimum of the paper scene is 23.421436 (OMPL RRT* plus its
+/// simplifier: best 23.447, median 23.51 over 20 seeds; the blocked straight line 22.383).
+#[test]
+fn paper_scene_smoothed_optimum_beats_ompl() {
+    let p = prepared(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/paper.toml"));
+    let (out, s) = run_smoothed(&p, &request(&p, Method::Optimal, 0)).unwrap();
+    assert!((out.length - 24.459973).abs() < 1e-6);
+    println!("paper: grid {:.6} -> smoothed {:.6}", out.length, s.length);
+    assert!(s.length <= 23.45, "target 23.45, got {}", s.length);
+    assert!(s.length < 23.447, "OMPL's best is 23.447, got {}", s.length);
+    assert!(s.length < 23.4215, "measured 23.421436, got {}", s.length);
+    assert!(s.length > 22.383, "cannot beat the blocked straight line");
+    // The same scene in the start-goal frame reaches the same corridor optimum.
+    let q =
+        prepared(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/paper-start-goal.toml"));
+    let (_, t) = run_smoothed(&q, &request(&q, Method::Optimal, 0)).unwrap();
+    assert!(t.length < 23.4215, "start-goal frame: {}", t.length);
+}
+
+#[test]
+fn the_firmware_sized_population_path_is_valid_and_not_longer() {
+    let scene = paper_scene().unwrap();
+    let world = World::of(&scene);
+    let mut grid = Box::new(SmallGrid::new());
+    grid.build(&scene, Default::default()).unwrap();
+    let mut colony = Box::new(SmallColony::new());
+    let config =
+        spacearm_core::colony::ColonyConfig::improved(spacearm_core::colony::Preset::Tuned);
+    colony.start(&grid, &config, 7).unwrap();
+    colony.run(&grid).unwrap();
+    let best = colony.best().unwrap();
+    let ants = colony.ant_paths().count();
+    assert_eq!(ants, usize::from(config.ants));
+    let candidates = core::iter::once(best.moves).chain(colony.ant_paths());
+    let (s, rank): (Smoothed<64>, usize) =
+        smooth_best_of::<_, _, _, _, 64, 4>(&scene, &grid, candidates, &SmoothConfig::new())
+            .unwrap();
+    assert!(rank < 4);
+    assert!(
+        s.length() <= best.length,
+        "{} > {}",
+        s.length(),
+        best.length
+    );
+    world.check(s.points()).unwrap();
+    assert_eq!(s.length().to_bits(), polyline_length(s.points()).to_bits());
+    println!(
+        "paper, small colony seed 7: grid {:.6} -> best of 4 smoothed {:.6} (rank {rank})",
+        best.length,
+        s.length()
+    );
+}
+
+#[test]
+fn invalid_input_is_a_typed_error() {
+    let scene = paper_scene().unwrap();
+    let cfg = SmoothConfig::new();
+    let r: Result<Smoothed<8>, _> = smooth(&scene, &[[1.0, 4.0, 2.0]], &cfg);
+    assert_eq!(r, Err(SmoothError::TooFewPoints));
+    let r: Result<Smoothed<8>, _> = smooth(&scene, &[[1.0, 4.0, 2.0], [21.0, 14.0, 1.0]], &cfg);
+    assert_eq!(r, Err(SmoothError::Blocked(0)));
+    let r: Result<Smoothed<8>, _> = smooth(&scene, &[[1.0, 4.0, 2.0], [1.0, f64::NAN, 2.0]], &cfg);
+    assert_eq!(r, Err(SmoothError::BadPoint(1)));
+    let r: Result<Smoothed<8>, _> = smooth(&scene, &[[1.0, 4.0, 2.0], [1.0, 4.0, 0.5]], &cfg);
+    assert_eq!(r, Err(SmoothError::BadPoint(1)));
+    let r: Result<Smoothed<2>, _> = smooth(
+        &scene,
+        &[[1.0, 4.0, 2.0], [1.0, 4.0, 3.0], [1.0, 4.0, 4.0]],
+        &cfg,
+    );
+    assert_eq!(r, Err(SmoothError::TooManyPoints));
+    let bad = SmoothConfig {
+        max_segment: 0.0,
+        ..SmoothConfig::new()
+    };
+    let r: Result<Smoothed<8>, _> = smooth(&scene, &[[1.0, 4.0, 2.0], [1.0, 4.0, 3.0]], &bad);
+    assert_eq!(r, Err(SmoothError::BadConfig));
+}
