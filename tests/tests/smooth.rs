@@ -415,3 +415,64 @@ fn invalid_input_is_a_typed_error() {
     let r: Result<Smoothed<8>, _> = smooth(&scene, &[[1.0, 4.0, 2.0], [1.0, 4.0, 3.0]], &bad);
     assert_eq!(r, Err(SmoothError::BadConfig));
 }
+
+#[test]
+fn plan_smooth_adds_the_spec_keys_and_keeps_the_others() {
+    use host_sim::cli::CommonFlags;
+    use host_sim::commands::ColonyFlags;
+    use host_sim::commands::plan::{PlanArgs, run as plan};
+    let args = |smooth: bool, algorithm: Method| PlanArgs {
+        scene: Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/paper.toml"),
+        algorithm,
+        seed: Some(1),
+        smooth,
+        colony: ColonyFlags {
+            preset: None,
+            kernel: Default::default(),
+            heuristic: HeuristicChoice::Ratio,
+        },
+        common: CommonFlags {
+            json: true,
+            quiet: true,
+        },
+    };
+    for algorithm in [Method::Optimal, Method::Improved] {
+        let plain = plan(&args(false, algorithm)).unwrap().json;
+        let with = plan(&args(true, algorithm)).unwrap();
+        let j = &with.json;
+        for key in [
+            "scene",
+            "algorithm",
+            "seed",
+            "path",
+            "length",
+            "valid",
+            "best_iteration",
+            "history",
+            "hash",
+        ] {
+            assert_eq!(j[key], plain[key], "{key} changed under --smooth");
+        }
+        assert!(plain.get("smoothed_path").is_none());
+        let pts: Vec<P3> = j["smoothed_path"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| {
+                let v: Vec<f64> = p
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect();
+                [v[0], v[1], v[2]]
+            })
+            .collect();
+        let len = j["smoothed_length"].as_f64().unwrap();
+        let recomputed: f64 = pts.windows(2).map(|w| dist(w[0], w[1])).sum();
+        assert!((recomputed - len).abs() < 1e-9);
+        assert!(len <= j["length"].as_f64().unwrap());
+        World::of(&paper_scene().unwrap()).check(&pts).unwrap();
+        assert!(with.text.contains("smoothed"));
+    }
+}

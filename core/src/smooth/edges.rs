@@ -117,7 +117,7 @@ pub(super) fn edge_step<const O: usize>(
 fn line_optimum(p: &Pl, q: &Pl, a: &Vec3, x: &Vec3, b: &Vec3, radius: f64) -> Option<Vec3> {
     let e = p.n.cross(&q.n);
     let e2 = e.norm_squared();
-    if !(e2 > 1e-12) {
+    if e2.is_nan() || e2 <= 1e-12 {
         return None; // parallel planes
     }
     // Closest point of the line to x: x + α p.n + β q.n on both planes.
@@ -128,7 +128,8 @@ fn line_optimum(p: &Pl, q: &Pl, a: &Vec3, x: &Vec3, b: &Vec3, radius: f64) -> Op
     let alpha = (r1 - g * r2) / det;
     let beta = (r2 - g * r1) / det;
     let shift = p.n * alpha + q.n * beta;
-    if !(shift.norm() <= radius) {
+    let off = shift.norm();
+    if off.is_nan() || off > radius {
         return None;
     }
     let p0 = x + shift;

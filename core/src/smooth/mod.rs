@@ -308,7 +308,7 @@ pub fn smooth<const O: usize, const N: usize>(
         *o = *i;
     }
     let length = polyline_length(&out);
-    if check_path(scene, &out).is_err() || !(length <= input_length) {
+    if check_path(scene, &out).is_err() || length.is_nan() || length > input_length {
         return Ok(Smoothed {
             points: original,
             length: input_length,

@@ -42,7 +42,7 @@ pub(super) fn shortcut<const O: usize, const N: usize>(
             } else {
                 best
             };
-            if !(c < bar) {
+            if c.is_nan() || c >= bar {
                 continue;
             }
             if i + 1 == j || checker.segment_ok(&pi, &pj) {
