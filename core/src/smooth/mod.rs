@@ -66,7 +66,7 @@ pub const DEFAULT_WAYPOINTS: usize = 64;
 /// Tuning of the smoother. Every field bounds a loop.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SmoothConfig {
-    /// Densify–relax–shortcut rounds after the first shortcut.
+    /// Densify → chord sweeps → edge sweeps → shortcut rounds.
     pub rounds: u8,
     /// Relaxation sweeps per round.
     pub sweeps: u16,
@@ -77,7 +77,7 @@ pub struct SmoothConfig {
     /// Edge sliding: obstacle edges (and obstacle-face/bound-face lines) within this
     /// distance of a waypoint are candidate positions for it (world units).
     pub edge_radius: f64,
-    /// Edge-sliding sweeps per round (after the chord sweeps and a shortcut).
+    /// Edge-sliding sweeps per round (after the chord sweeps).
     pub edge_sweeps: u16,
     /// Shortcut the input before the first round. Off by default: an early long shortcut
     /// can land the string in a worse local optimum (measured on the paper scene).
