@@ -59,6 +59,29 @@ pub enum HeuristicChoice {
     Ratio,
     /// The paper's literal H = D·S·Q.
     Product,
+    /// S·e^(−λ(D+Q*)) with an obstacle-blind lower bound Q* (the tuned preset's grid).
+    Detour,
+}
+
+impl HeuristicChoice {
+    /// Name used in output.
+    pub fn name(self) -> &'static str {
+        match self {
+            HeuristicChoice::Ratio => "ratio",
+            HeuristicChoice::Product => "product",
+            HeuristicChoice::Detour => "detour",
+        }
+    }
+}
+
+impl From<Heuristic> for HeuristicChoice {
+    fn from(h: Heuristic) -> HeuristicChoice {
+        match h {
+            Heuristic::Product => HeuristicChoice::Product,
+            Heuristic::Detour => HeuristicChoice::Detour,
+            _ => HeuristicChoice::Ratio,
+        }
+    }
 }
 
 impl From<HeuristicChoice> for Heuristic {
@@ -66,6 +89,7 @@ impl From<HeuristicChoice> for Heuristic {
         match h {
             HeuristicChoice::Ratio => Heuristic::Ratio,
             HeuristicChoice::Product => Heuristic::Product,
+            HeuristicChoice::Detour => Heuristic::Detour,
         }
     }
 }
@@ -78,6 +102,8 @@ pub struct Prepared {
     pub grid: Box<HostGrid>,
     /// What the build found.
     pub stats: GridStats,
+    /// The heuristic the grid holds.
+    pub heuristic: HeuristicChoice,
     /// Build time in milliseconds.
     pub build_ms: f64,
 }
@@ -101,6 +127,7 @@ impl Prepared {
             file,
             grid,
             stats,
+            heuristic,
             build_ms,
         })
     }

@@ -254,7 +254,7 @@ fn verify_blesses_then_detects_a_changed_result() {
     let text = std::fs::read_to_string(&file).unwrap();
     let line = text
         .lines()
-        .find(|l| l.starts_with("classic"))
+        .find(|l| l.contains(" classic "))
         .unwrap()
         .to_string();
     let mut parts: Vec<&str> = line.split(' ').collect();

@@ -429,7 +429,7 @@ fn plan_smooth_adds_the_spec_keys_and_keeps_the_others() {
         colony: ColonyFlags {
             preset: None,
             kernel: Default::default(),
-            heuristic: HeuristicChoice::Ratio,
+            heuristic: None,
         },
         common: CommonFlags {
             json: true,

@@ -10,6 +10,7 @@ use crate::output::{Mode, Report};
 use crate::planner::{Method, Outcome, Prepared, Request, SmoothOutcome, config_for, run_smoothed};
 use crate::scene_file::SceneFile;
 use crate::stats::Summary;
+use crate::table::{Column, Format, Table};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::json;
@@ -27,6 +28,12 @@ pub struct BenchArgs {
     /// Colony options.
     #[command(flatten)]
     pub colony: ColonyFlags,
+    /// Also write the table as CSV (full precision, shares as 0..1) to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Also write the table as a Markdown table to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub markdown: Option<PathBuf>,
     /// Output flags.
     #[command(flatten)]
     pub common: CommonFlags,
@@ -43,7 +50,8 @@ impl BenchArgs {
 pub fn run(a: &BenchArgs) -> Result<Report, CliError> {
     let mut file = SceneFile::load(&a.scene)?;
     a.colony.apply(&mut file);
-    let p = Prepared::new(file, a.colony.heuristic)?;
+    let heuristic = a.colony.heuristic_for(&file);
+    let p = Prepared::new(file, heuristic)?;
     let (optimal, optimal_smoothed) = timed_optimum(&p)?;
     let bar = progress(a, 2 * a.runs);
     let mut rows = Vec::new();
@@ -65,9 +73,41 @@ pub fn run(a: &BenchArgs) -> Result<Report, CliError> {
         smoothed_rows.push((method, summary, total));
     }
     bar.finish_and_clear();
+    let table = bench_table(&rows, &optimal);
+    for (file, body) in [(&a.csv, table.csv()), (&a.markdown, table.markdown())] {
+        if let Some(file) = file {
+            std::fs::write(file, body)
+                .map_err(|e| CliError::input(format!("{}: cannot write: {e}", file.display())))?;
+        }
+    }
     let mut r = report(a, &p, &optimal, &rows);
     add_smoothed(&mut r, &optimal, &optimal_smoothed, &smoothed_rows);
     Ok(r)
+}
+
+/// The Table-5 table: one row per colony, then the optimum (deterministic: one length, no
+/// spread, optimal by definition). The text report, `--csv` and `--markdown` all come from it.
+pub fn bench_table(rows: &[(Method, Summary)], opt: &Outcome) -> Table {
+    let mut table = Table::new(
+        "algorithm",
+        "algorithm",
+        vec![
+            Column::new("mean", "mean", Format::Fixed(4)),
+            Column::new("best", "best", Format::Fixed(4)),
+            Column::new("worst", "worst", Format::Fixed(4)),
+            Column::new("std", "std", Format::Fixed(4)),
+            Column::new("optimal_share", "optimal", Format::Percent),
+            Column::new("ms_per_run", "ms/run", Format::Fixed(3)),
+        ],
+    );
+    for (m, s) in rows {
+        let cells = [s.mean, s.min, s.max, s.std, s.optimal_share, s.mean_time_ms];
+        table.push(m.name(), cells.into_iter().map(Some).collect());
+    }
+    let o = opt.length;
+    let cells = [o, o, o, 0.0, 1.0, opt.millis];
+    table.push("optimum", cells.into_iter().map(Some).collect());
+    table
 }
 
 /// Smoothed lengths beside the grid lengths: the `"smoothed"` key and a second table.
@@ -210,15 +250,17 @@ fn report(a: &BenchArgs, p: &Prepared, opt: &Outcome, rows: &[(Method, Summary)]
         "grid_build_ms": p.build_ms,
         "kernel": a.colony.kernel.name(),
         "preset": p.file.preset.name(),
+        "heuristic": p.heuristic.name(),
         "threads": rayon::current_num_threads(),
     });
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "scene {}: {} points ({} live), grid built in {:.1} ms; {} runs per colony (seeds 1..={}), {} kernel, improved preset {}",
+        "scene {}: {} points ({} live), {} grid built in {:.1} ms; {} runs per colony (seeds 1..={}), {} kernel, improved preset {}",
         p.file.name,
         p.stats.points,
         p.stats.live,
+        p.heuristic.name(),
         p.build_ms,
         a.runs,
         a.runs,
@@ -226,28 +268,6 @@ fn report(a: &BenchArgs, p: &Prepared, opt: &Outcome, rows: &[(Method, Summary)]
         p.file.preset.name()
     );
     let _ = writeln!(t);
-    let _ = writeln!(
-        t,
-        "{:<10} {:>9} {:>9} {:>9} {:>8} {:>8} {:>9}",
-        "algorithm", "mean", "best", "worst", "std", "optimal", "ms/run"
-    );
-    for (m, s) in rows {
-        let _ = writeln!(
-            t,
-            "{:<10} {:>9.4} {:>9.4} {:>9.4} {:>8.4} {:>7.0}% {:>9.3}",
-            m.name(),
-            s.mean,
-            s.min,
-            s.max,
-            s.std,
-            s.optimal_share * 100.0,
-            s.mean_time_ms
-        );
-    }
-    let _ = writeln!(
-        t,
-        "{:<10} {:>9.4} {:>9} {:>9} {:>8} {:>8} {:>9.3}",
-        "optimum", opt.length, "-", "-", "-", "-", opt.millis
-    );
+    t.push_str(&bench_table(rows, opt).text());
     Report { json, text: t }
 }

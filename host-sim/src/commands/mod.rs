@@ -5,6 +5,7 @@ pub mod bench;
 pub mod kinematics;
 pub mod model;
 pub mod plan;
+pub mod plot;
 pub mod verify;
 
 use std::process::ExitCode;
@@ -21,9 +22,10 @@ pub struct ColonyFlags {
     /// Colony arithmetic.
     #[arg(long, value_enum, default_value_t = KernelChoice::Fixed)]
     pub kernel: KernelChoice,
-    /// Heuristic held by the grid.
-    #[arg(long, value_enum, default_value_t = HeuristicChoice::Ratio)]
-    pub heuristic: HeuristicChoice,
+    /// Heuristic held by the grid; default: the preset's (paper: ratio, tuned: detour). Both
+    /// colonies of a run share the grid.
+    #[arg(long, value_enum)]
+    pub heuristic: Option<HeuristicChoice>,
 }
 
 /// `--preset` values.
@@ -45,6 +47,12 @@ impl From<PresetChoice> for Preset {
 }
 
 impl ColonyFlags {
+    /// The grid heuristic: `--heuristic`, else the preset's.
+    pub fn heuristic_for(&self, file: &crate::scene_file::SceneFile) -> HeuristicChoice {
+        self.heuristic
+            .unwrap_or_else(|| file.preset.heuristic().into())
+    }
+
     /// Applies `--preset` to a loaded scene file (replacing its `[aco]` settings).
     pub fn apply(&self, file: &mut crate::scene_file::SceneFile) {
         if let Some(p) = self.preset {
