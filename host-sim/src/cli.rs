@@ -56,6 +56,11 @@ pub enum Command {
         after_help = "Examples:\n  host-sim plot scenes/paper.toml                      # plots/paper-{scene,convergence}.{svg,png}\n  host-sim plot scenes/paper.toml --algorithm improved --seed 7 --out /tmp/plots\n  host-sim plot scenes/paper.toml --runs 100 --format png --out docs/img   # the README images\n  host-sim plot scenes/paper.toml --runs 5 --json -q"
     )]
     Plot(commands::plot::PlotArgs),
+    /// Follow a planned path with the free-floating arm: J* tracking, joint limits, base drift.
+    #[command(
+        after_help = "Examples:\n  host-sim track scenes/paper.toml\n  host-sim track scenes/paper.toml --json --csv paper-track.csv"
+    )]
+    Track(commands::track::TrackArgs),
 }
 
 /// Parses the command line, runs the command, prints, and returns the exit code.
@@ -81,6 +86,7 @@ pub fn main() -> ExitCode {
         Command::Plot(a) => finish(a.mode(), commands::plot::run(a)),
         Command::Model(a) => commands::emit(a.common.json, commands::model::run(a)),
         Command::Kinematics(a) => commands::emit(a.common.json, commands::kinematics::run(a)),
+        Command::Track(a) => finish(a.mode(), commands::track::run(a)),
     }
 }
 
