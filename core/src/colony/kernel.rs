@@ -182,7 +182,7 @@ impl Kernel for Fixed {
     fn detour_weight(tau: u16, x: u32) -> u64 {
         let frac = EXP2_FRAC_Q16.get((x & 63) as usize).copied().unwrap_or(0);
         // τ·frac < 2^32, so 32-bit arithmetic is exact; shifts of 32 or more give 0.
-        let p = u32::from(tau) * u32::from(frac);
+        let p = u32::from(tau) * frac;
         let shift = x >> 6;
         let w = if shift < 32 { p >> shift } else { 0 };
         u64::from(w.max(1))
