@@ -50,9 +50,12 @@ for t in thumbv7em-none-eabihf thumbv7m-none-eabi; do
     echo "$RUN_OUT"
     ok=1
     [[ $RUN_RC -eq 0 ]] || { echo "FAIL $FW_TARGET: exit status $RUN_RC" >&2; ok=0; }
-    for want in '^PLAN scene=[^ ]+ seed=[0-9]+ length=[^ ]+ hash=[0-9a-f]+$' '^MEM ' '^STACK ' '^DONE ok$'; do
+    # SPEC section 7's four fields first; the image appends preset, kernel, ...
+    for want in '^PLAN scene=[^ ]+ seed=[0-9]+ length=-?[0-9]+\.[0-9]+ hash=[0-9a-f]{16}( |$)' '^MEM ' '^STACK ' '^DONE ok$'; do
         grep -Eq "$want" <<<"$RUN_OUT" || { echo "FAIL $FW_TARGET: no line matching /$want/" >&2; ok=0; }
     done
+    plans="$(grep -c '^PLAN ' <<<"$RUN_OUT" || true)"
+    [[ $plans -eq 6 ]] || { echo "FAIL $FW_TARGET: $plans PLAN lines, expected 6 (3 seeds x 2 presets)" >&2; ok=0; }
     if [[ $ok == 1 ]]; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
 
     if [[ $selftests == 1 ]]; then

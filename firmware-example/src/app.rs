@@ -256,6 +256,17 @@ where
         self.planner
     }
 
+    /// The scene the planner holds (the last accepted upload), if any.
+    pub fn scene(&self) -> Option<&SceneMsg> {
+        self.bufs.scene()
+    }
+
+    /// The planner and the scene it holds, together (e.g. to reload the
+    /// scene in a measured run outside the control loop).
+    pub fn planner_and_scene(&mut self) -> (&mut P, Option<&SceneMsg>) {
+        (self.planner, self.bufs.scene())
+    }
+
     /// The link, so a loopback ground side can inject and collect bytes.
     pub fn link_mut(&mut self) -> &mut L {
         &mut self.link

@@ -6,10 +6,11 @@
 //! All state is one [`CorePlanner`] value (`const fn new()`, all zero bytes, so
 //! a `static` holding it lands in `.bss`): a [`SmallGrid`] and one *work slot*
 //! that holds either the colony or, only while [`StepPlanner::load_scene`]
-//! runs, the validated core [`Scene`]. The two are never needed at the same
-//! time (loading a scene discards any plan), and a `Scene` is large (about
-//! 2.7 KB per obstacle with the core's hull capacity), so sharing the slot is
-//! what keeps it off the 8 KB stack and the planner within 48 KB.
+//! runs, the core [`Scene`], rebuilt in place there with
+//! [`Scene::rebuild`]. The two are never needed at the same time (loading a
+//! scene discards any plan), and a `Scene` is large (about 2.7 KB per obstacle
+//! with the core's hull capacity), so sharing the slot is what keeps it off
+//! the 8 KB stack and the planner within 48 KB.
 //!
 //! # Slices
 //!
@@ -39,10 +40,11 @@
 //! would turn the clearance 0.3 into 0.30000001192…, a different scene from
 //! the `0.3` of `scenes/paper.toml` that `host-sim` parses. Each value is
 //! therefore widened to the `f64` nearest the shortest decimal that
-//! round-trips the `f32` ([`widen`]), i.e. to the number the ground wrote,
-//! whenever it has at most about 7 significant digits.
+//! round-trips the `f32` ([`widen`], integer-free of `core::fmt`), i.e. to
+//! the number the ground wrote, whenever it has at most about 7 significant
+//! digits.
 
-use core::fmt::{self, Write as _};
+use core::fmt;
 
 use heapless::Vec;
 use spacearm_core::colony::{Algorithm as CoreAlgorithm, Colony, ColonyConfig, ColonyError};
@@ -54,7 +56,7 @@ use spacearm_core::reference::{SmallGrid, SmallPath};
 use spacearm_core::scene::{MainAxis as CoreAxis, Scene, SceneError, SceneParams};
 
 use crate::planner::StepPlanner;
-use crate::wire::{self, MAX_VERTICES, MAX_WAYPOINTS, PlanRequest, SceneMsg};
+use crate::wire::{self, MAX_VERTICES, MAX_WAYPOINTS, ObstacleMsg, PlanRequest, SceneMsg};
 
 /// Obstacles the planner accepts in one scene. The wire allows
 /// [`wire::MAX_OBSTACLES`]; a core `Scene` of this many obstacles must fit in
@@ -109,32 +111,40 @@ impl fmt::Display for PlanError {
 }
 
 /// The work slot: the colony, or the scene while the grid is being built.
-// `repr(u8)`: tag first, no niche tricks, so `Empty` (tag 0) is all zero bytes.
+///
+/// `repr(u8)` with the colony as tag 0: `Work::Colony(Colony::new())` is all
+/// zero bytes, so [`CorePlanner::new`] is too (the static lands in `.bss`)
+/// and [`CorePlanner::FRESH`] is stored with a `memset`, never through a
+/// colony-sized temporary on the stack.
 #[repr(u8)]
 #[allow(clippy::large_enum_variant)] // it is a slot; both variants are big on purpose
 enum Work<K: Kernel> {
-    Empty = 0,
-    Colony(ColonyOf<K>),
-    Scene(Result<Scene<SCENE_OBSTACLES>, SceneError>),
+    Colony(ColonyOf<K>) = 0,
+    Scene(Scene<SCENE_OBSTACLES>) = 1,
 }
 
-/// Validates a wire scene without keeping it (see `load_scene`). Not inlined,
-/// so its temporaries do not add to the frame of the build.
+/// Validates a wire scene without keeping it (see `load_scene`) and returns
+/// its core numbers: the numbers, endpoints and frame with no obstacles, the
+/// grid size against the capacities, then each obstacle alone. Hull and
+/// endpoint checks are per obstacle, so this covers the full scene's. The
+/// probe is a `Scene<1>` (about 2.8 KB) rebuilt in place on the stack; not
+/// inlined, so it is gone from the stack before the grid build runs.
 #[inline(never)]
-fn validate(msg: &SceneMsg, verts: &Vertices) -> Result<SceneParams, PlanError> {
+fn validate(msg: &SceneMsg) -> Result<SceneParams, PlanError> {
+    if msg.obstacles.len() > SCENE_OBSTACLES {
+        return Err(PlanError::TooManyObstacles);
+    }
     let params = scene_params(msg);
-    let n = msg.obstacles.len();
-    // Numbers, endpoints and frame, with no obstacles (a tiny Scene<0>).
-    let bare = Scene::<0>::new_checked(params, &[]).map_err(PlanError::Scene)?;
-    let frame = Frame::new(&bare).map_err(PlanError::Scene)?;
+    let mut probe = Scene::<1>::new();
+    probe.rebuild(params, &[]).map_err(PlanError::Scene)?;
+    let frame = Frame::new(&probe).map_err(PlanError::Scene)?;
     let moves = frame.dims()[0] as usize - 1;
     if frame.len() as usize > SMALL_POINTS || moves > SMALL_MOVES || moves >= MAX_WAYPOINTS {
         return Err(PlanError::GridTooLarge);
     }
-    // Each obstacle alone (a Scene<1>): hull and endpoint checks are per
-    // obstacle, so this covers the full scene's.
-    for (i, v) in verts.iter().take(n).enumerate() {
-        if let Err(e) = Scene::<1>::new_checked(params, &[v.as_slice()]) {
+    for (i, o) in msg.obstacles.iter().enumerate() {
+        let v = widen_vertices(o);
+        if let Err(e) = probe.rebuild(params, &[v.as_slice()]) {
             // Report the obstacle's index in the whole scene.
             let i = u8::try_from(i).unwrap_or(u8::MAX);
             return Err(PlanError::Scene(match e {
@@ -146,17 +156,6 @@ fn validate(msg: &SceneMsg, verts: &Vertices) -> Result<SceneParams, PlanError> 
         }
     }
     Ok(params)
-}
-
-/// Builds the core scene straight into the work slot (`*slot = ...` through a
-/// `&mut` lets the compiler construct it in place instead of on the stack).
-#[inline(never)]
-fn fill_scene(
-    slot: &mut Result<Scene<SCENE_OBSTACLES>, SceneError>,
-    params: SceneParams,
-    obstacles: &[&[[f64; 3]]],
-) {
-    *slot = Scene::new_checked(params, obstacles);
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -179,11 +178,14 @@ pub struct CorePlanner<K: Kernel = Fixed> {
 }
 
 impl<K: Kernel> CorePlanner<K> {
+    /// The work slot holding an idle colony: all zero bytes (see [`Work`]).
+    const FRESH: Work<K> = Work::Colony(ColonyOf::<K>::new());
+
     /// An empty planner, all zero bytes; build it inside a `static`.
     pub const fn new() -> Self {
         Self {
             grid: SmallGrid::new(),
-            work: Work::Empty,
+            work: Self::FRESH,
             phase: Phase::NoScene,
             seed: 0,
         }
@@ -209,11 +211,56 @@ impl<K: Kernel> CorePlanner<K> {
         self.seed
     }
 
-    /// Puts an idle colony into the work slot (not inlined: one colony-sized
-    /// store, kept out of `load_scene`'s frame).
+    /// Puts an idle colony into the work slot (a `memset` of zeros).
     #[inline(never)]
     fn fresh_colony(&mut self) {
-        self.work = Work::Colony(ColonyOf::<K>::new());
+        self.work = Self::FRESH;
+    }
+
+    /// Puts the trivial scene into the work slot and returns it, to be
+    /// rebuilt in place.
+    #[inline(never)]
+    fn scene_slot(&mut self) -> Option<&mut Scene<SCENE_OBSTACLES>> {
+        self.work = Work::Scene(Scene::new());
+        match &mut self.work {
+            Work::Scene(s) => Some(s),
+            Work::Colony(_) => None,
+        }
+    }
+
+    /// Rebuilds the (validated) scene in place in the work slot; on error
+    /// the slot holds an idle colony again. Not inlined: the widened
+    /// vertices (about 0.8 KB) leave the stack before the grid build.
+    #[inline(never)]
+    fn commit_scene(&mut self, msg: &SceneMsg, params: SceneParams) -> Result<(), PlanError> {
+        let mut verts: [Vertices; SCENE_OBSTACLES] = Default::default();
+        for (o, v) in msg.obstacles.iter().zip(verts.iter_mut()) {
+            *v = widen_vertices(o);
+        }
+        let mut refs: [&[[f64; 3]]; SCENE_OBSTACLES] = [&[]; SCENE_OBSTACLES];
+        for (r, v) in refs.iter_mut().zip(verts.iter()) {
+            *r = v.as_slice();
+        }
+        let n = msg.obstacles.len().min(SCENE_OBSTACLES);
+        let Some(scene) = self.scene_slot() else {
+            return Err(PlanError::Grid);
+        };
+        if let Err(e) = scene.rebuild(params, refs.get(..n).unwrap_or(&[])) {
+            self.fresh_colony();
+            return Err(PlanError::Scene(e));
+        }
+        Ok(())
+    }
+
+    /// Builds the grid from the scene in the work slot. Not inlined, so its
+    /// frame (the core's build context, with the offset tables by value) is
+    /// not added to `load_scene`'s.
+    #[inline(never)]
+    fn build_grid(&mut self) -> Result<(), GridError> {
+        let Work::Scene(scene) = &self.work else {
+            return Err(GridError::Scene(SceneError::GridTooLarge));
+        };
+        self.grid.build(scene, Heuristic::Ratio).map(|_| ())
     }
 
     fn colony(&self) -> Option<&ColonyOf<K>> {
@@ -237,18 +284,7 @@ impl<K: Kernel> Default for CorePlanner<K> {
     }
 }
 
-/// Widens a wire `f32` to the `f64` of its shortest round-trip decimal
-/// (0.3f32 -> 0.3, not 0.30000001192092896). Non-finite values pass through
-/// as `as f64` and are refused by the core's checks.
-pub fn widen(x: f32) -> f64 {
-    let mut s: heapless::String<64> = heapless::String::new();
-    if x.is_finite() && write!(s, "{x}").is_ok() {
-        if let Ok(v) = s.parse::<f64>() {
-            return v;
-        }
-    }
-    f64::from(x)
-}
+pub use crate::decimal::widen;
 
 fn widen3(v: [f32; 3]) -> [f64; 3] {
     [widen(v[0]), widen(v[1]), widen(v[2])]
@@ -271,21 +307,16 @@ pub fn scene_params(msg: &SceneMsg) -> SceneParams {
     }
 }
 
-/// Widened vertices of every obstacle (about 0.8 KB: on the caller's stack).
-type Vertices = [Vec<[f64; 3], MAX_VERTICES>; SCENE_OBSTACLES];
+/// One obstacle's vertices, widened (about 0.2 KB).
+type Vertices = Vec<[f64; 3], MAX_VERTICES>;
 
-fn widen_obstacles(msg: &SceneMsg) -> Result<Vertices, PlanError> {
-    if msg.obstacles.len() > SCENE_OBSTACLES {
-        return Err(PlanError::TooManyObstacles);
+fn widen_vertices(o: &ObstacleMsg) -> Vertices {
+    let mut out = Vertices::new();
+    for v in &o.vertices {
+        // Same capacity (MAX_VERTICES) on both sides: cannot fail.
+        let _ = out.push(widen3(*v));
     }
-    let mut out: Vertices = Default::default();
-    for (o, slot) in msg.obstacles.iter().zip(out.iter_mut()) {
-        for v in &o.vertices {
-            // Same capacity (MAX_VERTICES) on both sides: cannot fail.
-            let _ = slot.push(widen3(*v));
-        }
-    }
-    Ok(out)
+    out
 }
 
 impl<K: Kernel> StepPlanner for CorePlanner<K> {
@@ -293,45 +324,26 @@ impl<K: Kernel> StepPlanner for CorePlanner<K> {
 
     fn load_scene(&mut self, msg: &SceneMsg) -> Result<(), PlanError> {
         // 1. Validate everything without touching `self`.
-        let verts = widen_obstacles(msg)?;
-        let params = validate(msg, &verts)?;
-        let n = msg.obstacles.len();
+        let params = validate(msg)?;
 
-        // 2. Commit: the plan is discarded and the scene goes into the work
-        //    slot. It cannot fail now; if it somehow did, the grid is still
-        //    the previous one and stays usable.
-        let mut refs: [&[[f64; 3]]; SCENE_OBSTACLES] = [&[]; SCENE_OBSTACLES];
-        for (r, v) in refs.iter_mut().zip(verts.iter()) {
-            *r = v.as_slice();
-        }
+        // 2. Commit: the plan is discarded and the scene is rebuilt in place
+        //    in the work slot. It cannot fail now (it passed the same checks
+        //    above); if it somehow did, the grid is still the previous one.
         if self.phase != Phase::NoScene {
             self.phase = Phase::Loaded;
         }
-        self.work = Work::Scene(Err(SceneError::GridTooLarge));
-        let Work::Scene(slot) = &mut self.work else {
-            return Err(PlanError::Grid);
-        };
-        fill_scene(slot, params, refs.get(..n).unwrap_or(&[]));
-        let scene = match slot {
-            Ok(s) => &*s,
-            Err(e) => {
-                let e = *e;
-                self.work = Work::Empty;
-                return Err(PlanError::Scene(e));
-            }
-        };
+        self.commit_scene(msg, params)?;
 
         // 3. Build the grid in place: the one long call.
         self.phase = Phase::NoScene;
-        let built = self.grid.build(scene, Heuristic::Ratio);
-        self.work = Work::Empty;
+        let built = self.build_grid();
+        self.fresh_colony();
         match built {
-            Ok(_) => {}
+            Ok(()) => {}
             Err(GridError::TooManyLivePoints { .. }) => return Err(PlanError::TooManyLivePoints),
             Err(GridError::TooManyPoints { .. }) => return Err(PlanError::GridTooLarge),
             Err(_) => return Err(PlanError::Grid),
         }
-        self.fresh_colony();
         self.phase = Phase::Loaded;
         Ok(())
     }
@@ -406,5 +418,43 @@ impl<K: Kernel> StepPlanner for CorePlanner<K> {
 
     fn hash(&self) -> Option<u64> {
         Some(self.best_path()?.hash(&self.grid))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spacearm_core::colony::Float;
+
+    /// The planner's state is the grid plus the larger of the colony and the
+    /// scene: within the 48 KB budget with the fixed-point colony.
+    #[test]
+    fn planner_state_fits_the_budget() {
+        let grid = core::mem::size_of::<SmallGrid>();
+        let colony = core::mem::size_of::<ColonyOf<Fixed>>();
+        let float_colony = core::mem::size_of::<ColonyOf<Float>>();
+        let scene = core::mem::size_of::<Scene<SCENE_OBSTACLES>>();
+        let planner = CorePlanner::<Fixed>::memory_bytes();
+        std::println!(
+            "grid={grid} colony={colony} f32_colony={float_colony} scene={scene} planner={planner} f32_planner={}",
+            CorePlanner::<Float>::memory_bytes()
+        );
+        assert!(planner <= grid + colony.max(scene) + 32);
+        assert!(planner <= 48 * 1024);
+    }
+
+    #[test]
+    fn plans_the_paper_scene_like_the_core() {
+        let mut p = std::boxed::Box::new(CorePlanner::<Fixed>::new());
+        p.load_scene(&crate::planner::paper_scene()).unwrap();
+        let req = PlanRequest {
+            seed: 1,
+            algorithm: wire::Algorithm::Improved,
+            preset: wire::Preset::Paper,
+        };
+        p.start(&req).unwrap();
+        while !p.step().unwrap() {}
+        // The seed-1 paper-preset hash host-sim prints for scenes/paper.toml.
+        assert_eq!(p.hash(), Some(0x4b30_c5ec_5f87_0b0c));
     }
 }

@@ -12,6 +12,8 @@
 //!   and colony, all state in one static value. [`planner::DummyPlanner`] is a
 //!   cheap test double for the application-layer tests.
 //! * [`wire`] — message types and framing.
+//! * [`decimal`] — `f64` printing and `f32` widening without `core::fmt`'s
+//!   float code (which alone would take a quarter of the flash budget).
 //! * [`link::MemLink`] — an in-memory byte link (loopback ground station).
 //!
 //! # Wire format
@@ -51,6 +53,7 @@
 
 pub mod app;
 pub mod core_planner;
+pub mod decimal;
 pub mod link;
 pub mod planner;
 pub mod wire;

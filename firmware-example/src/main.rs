@@ -24,6 +24,7 @@ mod target {
     use cortex_m_semihosting::{debug, hprintln};
     use embedded_hal::digital::{ErrorType, OutputPin};
     use firmware_example::app::{AppBuffers, AppError, Controller};
+    use firmware_example::decimal::Decimal9;
     use firmware_example::link::MemLink;
     use firmware_example::planner::{StepPlanner, paper_scene};
     use firmware_example::wire::{
@@ -86,8 +87,11 @@ mod target {
     #[cfg(board_lm3s6965)]
     const CORE_HZ: u32 = 12_000_000;
 
-    /// Link: ground->fw holds one scene frame, fw->ground a waypoints+status pair.
-    type Link = MemLink<1024, 2048>;
+    /// Link queues. Ground->fw: the ground streams a frame as space frees
+    /// (like a UART feeding a FIFO), so this need not hold a whole scene
+    /// frame; fw->ground: one waypoints and one status reply of the largest
+    /// size (the ground drains them every period).
+    type Link = MemLink<256, 1024>;
     static LINK: ConstStaticCell<Link> = ConstStaticCell::new(Link::new());
     static APP_BUFS: ConstStaticCell<AppBuffers> = ConstStaticCell::new(AppBuffers::new());
     static GROUND: ConstStaticCell<Ground> = ConstStaticCell::new(Ground::new());
@@ -191,9 +195,10 @@ mod target {
     struct Ground {
         rx: FrameReceiver,
         scratch: EncodeScratch,
+        /// The frame being sent: `tx[sent..len]` is still to go.
         tx: [u8; MAX_WIRE + 1],
-        /// The scene the ground uploads.
-        scene: SceneMsg,
+        len: usize,
+        sent: usize,
         /// Decode slot for waypoint replies.
         slot: WaypointsMsg,
         /// Hash and exact length of the seed-1 plan of each preset (for the
@@ -208,31 +213,39 @@ mod target {
                 rx: FrameReceiver::new(),
                 scratch: EncodeScratch::new(),
                 tx: [0; MAX_WIRE + 1],
-                scene: SceneMsg::empty(),
+                len: 0,
+                sent: 0,
                 slot: WaypointsMsg::new(),
                 first: [None; 2],
                 bad_replies: 0,
             }
         }
 
-        fn send(&mut self, link: &mut Link, cmd: &CommandRef<'_>) -> Result<(), FwError> {
-            let n =
-                encode_command(cmd, &mut self.scratch, &mut self.tx).map_err(FwError::Encode)?;
-            Self::inject(link, &self.tx[..n])
-        }
-
-        fn upload_scene(&mut self, link: &mut Link) -> Result<(), FwError> {
-            let cmd = CommandRef::SceneUpload(&self.scene);
-            let n =
-                encode_command(&cmd, &mut self.scratch, &mut self.tx).map_err(FwError::Encode)?;
-            Self::inject(link, &self.tx[..n])
-        }
-
-        fn inject(link: &mut Link, frame: &[u8]) -> Result<(), FwError> {
-            if link.inject(frame) != frame.len() {
+        /// Encodes a command; its bytes go out with [`Ground::pump`].
+        fn send(&mut self, cmd: &CommandRef<'_>) -> Result<(), FwError> {
+            if self.sent < self.len {
                 return Err(FwError::LinkFull);
             }
+            self.len =
+                encode_command(cmd, &mut self.scratch, &mut self.tx).map_err(FwError::Encode)?;
+            self.sent = 0;
             Ok(())
+        }
+
+        /// Encodes the paper scene upload. Not inlined: the scene message
+        /// (about 0.7 KB) is on the stack only while it is encoded.
+        #[inline(never)]
+        fn send_paper_scene(&mut self) -> Result<(), FwError> {
+            let scene = paper_scene();
+            self.send(&CommandRef::SceneUpload(&scene))
+        }
+
+        /// Moves as many pending bytes into the link as fit; returns whether
+        /// the whole frame has gone.
+        fn pump(&mut self, link: &mut Link) -> bool {
+            let rest = self.tx.get(self.sent..self.len).unwrap_or(&[]);
+            self.sent += link.inject(rest);
+            self.sent >= self.len
         }
 
         /// Decodes every reply waiting in the link; returns whether a
@@ -413,13 +426,14 @@ mod target {
             PERIOD_NS,
         );
         let ground = GROUND.take();
-        ground.scene = paper_scene();
 
-        // Upload the scene through the link and let the loop take it in.
-        ground.upload_scene(ctl.link_mut())?;
-        for _ in 0..8 {
+        // Upload the scene through the link (streamed as the link's queue
+        // frees) and let the loop take it in.
+        ground.send_paper_scene()?;
+        for _ in 0..16 {
+            let all_sent = ground.pump(ctl.link_mut());
             ctl.run_period().map_err(FwError::App)?;
-            if ctl.link_mut().rx_pending() == 0 {
+            if all_sent && ctl.link_mut().rx_pending() == 0 {
                 break;
             }
         }
@@ -427,6 +441,7 @@ mod target {
         if ctl.state() != PlanState::SceneLoaded {
             return Err(FwError::SceneRejected);
         }
+        let scene_name = ctl.scene().map(|s| s.name.clone()).unwrap_or_default();
 
         let mut periods_total = 0u32;
         for (pi, preset) in PRESETS.into_iter().enumerate() {
@@ -436,10 +451,11 @@ mod target {
                     algorithm: Algorithm::Improved,
                     preset,
                 };
-                ground.send(ctl.link_mut(), &CommandRef::StartPlan(req))?;
+                ground.send(&CommandRef::StartPlan(req))?;
                 let mut got = false;
                 let mut done = false;
                 for _ in 0..MAX_PERIODS {
+                    ground.pump(ctl.link_mut());
                     ctl.run_period().map_err(FwError::App)?;
                     periods_total += 1;
                     let (w, state) = ground.drain(ctl.link_mut());
@@ -459,7 +475,9 @@ mod target {
                 }
                 // The frame carries the length as f32; the PLAN line prints
                 // the planner's exact f64 (the one `host-sim` prints and the
-                // hash covers), after checking the frame's hash against it.
+                // hash covers) to 9 decimals, exactly rounded with integer
+                // arithmetic (no `core::fmt` float code), after checking the
+                // frame's hash against it.
                 let length = ctl
                     .planner()
                     .best_length()
@@ -469,9 +487,9 @@ mod target {
                 }
                 hprintln!(
                     "PLAN scene={} seed={} length={} hash={:016x} preset={} algorithm=improved kernel={} waypoints={}",
-                    ground.scene.name,
+                    scene_name,
                     w.seed,
-                    length,
+                    Decimal9(length),
                     w.hash,
                     preset_name(preset),
                     KERNEL_NAME,
@@ -487,7 +505,8 @@ mod target {
             return Err(FwError::BadReplies(ground.bad_replies));
         }
 
-        measured_run(ctl.planner_mut(), &ground.scene, ground.first)?;
+        let (planner, scene) = ctl.planner_and_scene();
+        measured_run(planner, scene.ok_or(FwError::SceneRejected)?, ground.first)?;
 
         let (pin, _delay, _link) = ctl.release();
         hprintln!(
