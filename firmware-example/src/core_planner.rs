@@ -206,6 +206,11 @@ impl<K: Kernel> CorePlanner<K> {
         self.best_path().map(|p| p.length())
     }
 
+    /// Waypoints of the finished plan (start and goal included).
+    pub fn waypoint_count(&self) -> Option<usize> {
+        self.best_path().map(|p| p.points().len())
+    }
+
     /// The seed of the current or last plan.
     pub fn seed(&self) -> u64 {
         self.seed
@@ -226,6 +231,40 @@ impl<K: Kernel> CorePlanner<K> {
             Work::Scene(s) => Some(s),
             Work::Colony(_) => None,
         }
+    }
+
+    /// First half of [`StepPlanner::load_scene`]: validates `msg` without
+    /// touching `self` (a refused scene changes nothing), then discards any
+    /// plan and rebuilds the scene in place in the work slot. The grid is
+    /// the previous one until [`Self::build_staged`]; in between the planner
+    /// has no scene. Split out so that a caller can drop `msg` (about 0.7 KB)
+    /// from its stack before the grid build, the deepest call.
+    pub fn stage_scene(&mut self, msg: &SceneMsg) -> Result<(), PlanError> {
+        let params = validate(msg)?;
+        // Cannot fail now (it passed the same checks above); if it somehow
+        // did, the slot holds an idle colony and the planner has no scene.
+        self.phase = Phase::NoScene;
+        self.commit_scene(msg, params)
+    }
+
+    /// Second half of [`StepPlanner::load_scene`]: builds the grid in place
+    /// from the staged scene (the one long call), then puts an idle colony
+    /// into the work slot.
+    pub fn build_staged(&mut self) -> Result<(), PlanError> {
+        if !matches!(self.work, Work::Scene(_)) {
+            return Err(PlanError::NoScene);
+        }
+        self.phase = Phase::NoScene;
+        let built = self.build_grid();
+        self.fresh_colony();
+        match built {
+            Ok(()) => {}
+            Err(GridError::TooManyLivePoints { .. }) => return Err(PlanError::TooManyLivePoints),
+            Err(GridError::TooManyPoints { .. }) => return Err(PlanError::GridTooLarge),
+            Err(_) => return Err(PlanError::Grid),
+        }
+        self.phase = Phase::Loaded;
+        Ok(())
     }
 
     /// Rebuilds the (validated) scene in place in the work slot; on error
@@ -323,29 +362,8 @@ impl<K: Kernel> StepPlanner for CorePlanner<K> {
     type Error = PlanError;
 
     fn load_scene(&mut self, msg: &SceneMsg) -> Result<(), PlanError> {
-        // 1. Validate everything without touching `self`.
-        let params = validate(msg)?;
-
-        // 2. Commit: the plan is discarded and the scene is rebuilt in place
-        //    in the work slot. It cannot fail now (it passed the same checks
-        //    above); if it somehow did, the grid is still the previous one.
-        if self.phase != Phase::NoScene {
-            self.phase = Phase::Loaded;
-        }
-        self.commit_scene(msg, params)?;
-
-        // 3. Build the grid in place: the one long call.
-        self.phase = Phase::NoScene;
-        let built = self.build_grid();
-        self.fresh_colony();
-        match built {
-            Ok(()) => {}
-            Err(GridError::TooManyLivePoints { .. }) => return Err(PlanError::TooManyLivePoints),
-            Err(GridError::TooManyPoints { .. }) => return Err(PlanError::GridTooLarge),
-            Err(_) => return Err(PlanError::Grid),
-        }
-        self.phase = Phase::Loaded;
-        Ok(())
+        self.stage_scene(msg)?;
+        self.build_staged()
     }
 
     fn start(&mut self, request: &PlanRequest) -> Result<(), PlanError> {

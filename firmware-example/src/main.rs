@@ -15,6 +15,9 @@ fn main() {
 }
 
 #[cfg(target_os = "none")]
+// The f32 reference image (instruction counts) has no control loop: the
+// link, buffers and ground side are compiled but unused there.
+#[cfg_attr(feature = "f32-reference", allow(dead_code, unused_imports))]
 mod target {
     use core::convert::Infallible;
     use core::fmt;
@@ -24,6 +27,7 @@ mod target {
     use cortex_m_semihosting::{debug, hprintln};
     use embedded_hal::digital::{ErrorType, OutputPin};
     use firmware_example::app::{AppBuffers, AppError, Controller};
+    use firmware_example::core_planner::PlanError;
     use firmware_example::decimal::Decimal9;
     use firmware_example::link::MemLink;
     use firmware_example::planner::{StepPlanner, paper_scene};
@@ -414,11 +418,23 @@ mod target {
             core::mem::size_of::<Planner>()
         );
         selftests();
+        let planner = PLANNER.take();
+        #[cfg(not(feature = "f32-reference"))]
+        control_loop(planner)?;
+        #[cfg(feature = "f32-reference")]
+        plan_direct(planner)?;
+        memory_report()
+    }
 
+    /// The flight path: the scene and the plan requests arrive as frames
+    /// through the link, planning advances one slice per control period, the
+    /// waypoints go back as frames. Then the measured run.
+    #[cfg(not(feature = "f32-reference"))]
+    fn control_loop(planner: &mut Planner) -> Result<(), FwError> {
         let cp = cortex_m::Peripherals::take().ok_or(FwError::NoPeripherals)?;
         let delay = cortex_m::delay::Delay::new(cp.SYST, CORE_HZ);
         let mut ctl = Controller::new(
-            PLANNER.take(),
+            planner,
             APP_BUFS.take(),
             CountingPin::default(),
             delay,
@@ -475,9 +491,7 @@ mod target {
                 }
                 // The frame carries the length as f32; the PLAN line prints
                 // the planner's exact f64 (the one `host-sim` prints and the
-                // hash covers) to 9 decimals, exactly rounded with integer
-                // arithmetic (no `core::fmt` float code), after checking the
-                // frame's hash against it.
+                // hash covers), after checking the frame's hash against it.
                 let length = ctl
                     .planner()
                     .best_length()
@@ -485,16 +499,7 @@ mod target {
                 if ctl.planner().hash() != Some(w.hash) {
                     return Err(FwError::HashMismatch(seed));
                 }
-                hprintln!(
-                    "PLAN scene={} seed={} length={} hash={:016x} preset={} algorithm=improved kernel={} waypoints={}",
-                    scene_name,
-                    w.seed,
-                    Decimal9(length),
-                    w.hash,
-                    preset_name(preset),
-                    KERNEL_NAME,
-                    w.points.len()
-                );
+                print_plan(&scene_name, seed, length, w.hash, preset, w.points.len());
                 if seed == SEEDS[0] {
                     ground.first[pi] = Some((w.hash, length));
                 }
@@ -506,7 +511,8 @@ mod target {
         }
 
         let (planner, scene) = ctl.planner_and_scene();
-        measured_run(planner, scene.ok_or(FwError::SceneRejected)?, ground.first)?;
+        let scene = scene.ok_or(FwError::SceneRejected)?;
+        measured_run(planner, |p| p.load_scene(scene), ground.first)?;
 
         let (pin, _delay, _link) = ctl.release();
         hprintln!(
@@ -518,7 +524,72 @@ mod target {
             stats.commands_rejected,
             stats.link_errors
         );
-        memory_report()
+        Ok(())
+    }
+
+    /// The f32 reference image: its colony state (~21 KB instead of ~12 KB)
+    /// leaves no room in 64 KB for the control loop's buffers and link, so it
+    /// plans the same seeds by calling the planner directly, then runs the
+    /// same measured run. Its PLAN lines are `host-sim plan --kernel f32`'s.
+    #[cfg(feature = "f32-reference")]
+    fn plan_direct(planner: &mut Planner) -> Result<(), FwError> {
+        load_paper_scene(planner).map_err(FwError::Planner)?;
+        let mut first = [None; 2];
+        for (pi, preset) in PRESETS.into_iter().enumerate() {
+            for seed in SEEDS {
+                let req = PlanRequest {
+                    seed,
+                    algorithm: Algorithm::Improved,
+                    preset,
+                };
+                planner.start(&req).map_err(FwError::Planner)?;
+                let mut steps = 0u32;
+                while !planner.step().map_err(FwError::Planner)? {
+                    steps += 1;
+                    if steps >= MAX_STEPS {
+                        return Err(FwError::StepLimit);
+                    }
+                }
+                let length = planner.best_length().ok_or(FwError::PlanFailed(seed))?;
+                let hash = planner.hash().ok_or(FwError::PlanFailed(seed))?;
+                let points = planner.waypoint_count().unwrap_or(0);
+                print_plan("paper", seed, length, hash, preset, points);
+                if seed == SEEDS[0] {
+                    first[pi] = Some((hash, length));
+                }
+            }
+        }
+        measured_run(planner, load_paper_scene, first)
+    }
+
+    /// Loads the paper scene without keeping its message: the message is
+    /// built on the stack for `CorePlanner::stage_scene` only and is gone
+    /// before the grid build, the deepest call (the f32 image's RAM is full).
+    #[cfg(feature = "f32-reference")]
+    fn load_paper_scene(planner: &mut Planner) -> Result<(), PlanError> {
+        #[inline(never)]
+        fn stage(planner: &mut Planner) -> Result<(), PlanError> {
+            planner.stage_scene(&paper_scene())
+        }
+        stage(planner)?;
+        planner.build_staged()
+    }
+
+    /// One `PLAN` line (SPEC section 7's fields first). The length is the
+    /// planner's exact f64 (the one `host-sim` prints and the hash covers)
+    /// to 9 decimals, exactly rounded with integer arithmetic (no
+    /// `core::fmt` float code).
+    fn print_plan(scene: &str, seed: u64, length: f64, hash: u64, preset: Preset, points: usize) {
+        hprintln!(
+            "PLAN scene={} seed={} length={} hash={:016x} preset={} algorithm=improved kernel={} waypoints={}",
+            scene,
+            seed,
+            Decimal9(length),
+            hash,
+            preset_name(preset),
+            KERNEL_NAME,
+            points
+        );
     }
 
     fn preset_name(p: Preset) -> &'static str {
@@ -536,11 +607,11 @@ mod target {
     #[cfg(not(feature = "insn-calibrate"))]
     fn measured_run(
         planner: &mut Planner,
-        scene: &SceneMsg,
+        load: impl FnOnce(&mut Planner) -> Result<(), PlanError>,
         reference: [Option<(u64, f64)>; 2],
     ) -> Result<(), FwError> {
         spacearm_mark_begin();
-        let loaded = planner.load_scene(scene);
+        let loaded = load(planner);
         spacearm_mark_end();
         loaded.map_err(FwError::Planner)?;
         hprintln!("MEASURED segment=0 what=load_scene (scene checks + grid build)");
@@ -588,7 +659,7 @@ mod target {
     #[cfg(feature = "insn-calibrate")]
     fn measured_run(
         _planner: &mut Planner,
-        _scene: &SceneMsg,
+        _load: impl FnOnce(&mut Planner) -> Result<(), PlanError>,
         _reference: [Option<(u64, f64)>; 2],
     ) -> Result<(), FwError> {
         #[inline(never)]
