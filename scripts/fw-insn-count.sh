@@ -2,22 +2,31 @@
 # Counts guest instructions executed between spacearm_mark_begin() and
 # spacearm_mark_end() in the firmware, with the project's QEMU TCG plugin.
 #
-# Usage: scripts/fw-insn-count.sh <target> [--calibrate]
+# Usage: scripts/fw-insn-count.sh <target> [--calibrate | --f32]
 #   target: thumbv7em-none-eabihf (m4) or thumbv7m-none-eabi (m3)
 #   --calibrate: build with feature insn-calibrate (loops of 1000, 2000, 4000
 #                iterations between markers) and check the counts are linear.
-# Prints: INSNS target=<target> count=<n>   (calibrate: one line per segment)
+#   --f32:       build with feature f32-reference (the f32 colony kernel).
+# Prints: INSNS target=<t> kernel=<fixed|f32> segment=<i> what=<w> count=<n>
+#         (calibrate: one line per segment)
 set -euo pipefail
 source "$(dirname "$0")/fw-common.sh"
 
 [[ $# -ge 1 ]] || { sed -n 2,10p "$0" >&2; exit 2; }
 fw_resolve "$1"
 calibrate=0
-[[ "${2:-}" == "--calibrate" ]] && calibrate=1
+kernel=fixed
+case "${2:-}" in
+    "") ;;
+    --calibrate) calibrate=1 ;;
+    --f32) kernel=f32 ;;
+    *) echo "unknown option '$2'" >&2; exit 2 ;;
+esac
 
 plugin="$("$fw_root/tools/qemu-insn-plugin/build.sh" "$fw_target_dir/qemu-insn-plugin")"
 features=()
 [[ $calibrate == 1 ]] && features=(--features insn-calibrate)
+[[ $kernel == f32 ]] && features=(--features f32-reference)
 (cd "$fw_root" && cargo build -q -p firmware-example --release --target "$FW_TARGET" "${features[@]}")
 elf="$(fw_elf)"
 
@@ -52,7 +61,7 @@ if [[ $calibrate == 0 ]]; then
     [[ ${#counts[@]} -eq 3 ]] || { echo "expected 3 measured segments, got ${#counts[@]}" >&2; exit 1; }
     what=(load_scene run-paper run-tuned)
     for i in 0 1 2; do
-        echo "INSNS target=$FW_TARGET segment=$i what=${what[$i]} count=${counts[$i]}"
+        echo "INSNS target=$FW_TARGET kernel=$kernel segment=$i what=${what[$i]} count=${counts[$i]}"
     done
 else
     iters=(1000 2000 4000)

@@ -309,6 +309,9 @@ where
         consumed
     }
 
+    // Not inlined: the decoded command lives in this frame, not in
+    // `run_period`'s (see `handle`).
+    #[inline(never)]
     fn on_byte(&mut self, b: u8) {
         match self.bufs.rx.push(b) {
             RxEvent::Pending => {}
@@ -335,6 +338,10 @@ where
         self.stats.last_error = e.code();
     }
 
+    // Not inlined (nor are the senders below): the planner's `load_scene` is
+    // the deepest call of the image, made from here, so the locals of the
+    // reply encoders must not sit in the frames above it.
+    #[inline(never)]
     fn handle(&mut self, cmd: Command) -> Result<(), CommandError> {
         match cmd {
             Command::SceneUpload => {
@@ -419,6 +426,7 @@ where
         }
     }
 
+    #[inline(never)]
     fn send_status(&mut self) {
         let reply = ReplyRef::Status(self.status());
         let b = &mut *self.bufs;
@@ -431,6 +439,7 @@ where
         );
     }
 
+    #[inline(never)]
     fn send_result(&mut self) {
         let b = &mut *self.bufs;
         let Some(length) = self.planner.best(&mut b.waypoints) else {

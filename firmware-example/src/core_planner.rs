@@ -361,11 +361,17 @@ fn widen_vertices(o: &ObstacleMsg) -> Vertices {
 impl<K: Kernel> StepPlanner for CorePlanner<K> {
     type Error = PlanError;
 
+    // The three calls are not inlined into the caller: `step` holds the
+    // colony's roulette arrays (about 0.5 KB) and `load_scene` leads to the
+    // deepest call (the grid build); inlined, each would add its frame to
+    // the caller's and so to the other's path.
+    #[inline(never)]
     fn load_scene(&mut self, msg: &SceneMsg) -> Result<(), PlanError> {
         self.stage_scene(msg)?;
         self.build_staged()
     }
 
+    #[inline(never)]
     fn start(&mut self, request: &PlanRequest) -> Result<(), PlanError> {
         if self.phase == Phase::NoScene {
             return Err(PlanError::NoScene);
@@ -399,6 +405,7 @@ impl<K: Kernel> StepPlanner for CorePlanner<K> {
         }
     }
 
+    #[inline(never)]
     fn step(&mut self) -> Result<bool, PlanError> {
         match self.phase {
             Phase::NoScene => return Err(PlanError::NoScene),

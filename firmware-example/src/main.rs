@@ -33,7 +33,7 @@ mod target {
     use firmware_example::planner::{StepPlanner, paper_scene};
     use firmware_example::wire::{
         Algorithm, CommandRef, EncodeError, EncodeScratch, FrameReceiver, MAX_WIRE, PlanRequest,
-        PlanState, Preset, Reply, RxEvent, SceneMsg, WaypointsMsg, decode_reply, encode_command,
+        PlanState, Preset, Reply, RxEvent, WaypointsMsg, decode_reply, encode_command,
     };
     use static_cell::ConstStaticCell;
 

@@ -757,6 +757,9 @@ pub fn check_body(body: &[u8]) -> Result<(u8, &[u8]), FrameError> {
 /// Decodes a frame body (already COBS-decoded) as a command. A scene upload
 /// is decoded into `scene_slot`, which holds garbage if this returns `Err`
 /// (use a staging slot, never the active scene).
+// Not inlined: its temporaries stay out of the caller's frame, which is on
+// the path to the planner's deepest call (the firmware's stack budget).
+#[inline(never)]
 pub fn decode_command(body: &[u8], scene_slot: &mut SceneMsg) -> Result<Command, FrameError> {
     let (ty, payload) = check_body(body)?;
     let mut r = Reader::new(payload);

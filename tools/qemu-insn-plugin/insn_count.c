@@ -20,6 +20,12 @@
  *   insn_count: segment=<i> count=<n>          one line per closed segment
  *   insn_count: segments=<k> total=<sum> begins=<b> ends=<e> all=<every insn>
  *
+ * Profiling (optional): with `profile=PATH` (and `profile_segment=N`, default
+ * 1) every instruction below PROFILE_LIMIT also carries an inline "add 1" on
+ * its own per-address counter; the counters are snapshotted when segment N
+ * opens and closes, and at exit PATH gets one line `0x<addr> <count>` per
+ * instruction executed in segment N (sum = that segment's count).
+ *
  * The declarations below are the subset of QEMU's qemu-plugin.h (v1) this
  * plugin uses, written out so no QEMU headers or glib are needed to build it.
  * Single vCPU only (the Cortex-M machines have one).
@@ -73,6 +79,9 @@ void qemu_plugin_outs(const char *string);
 QEMU_PLUGIN_EXPORT int qemu_plugin_version = 1;
 
 #define MAX_SEGMENTS 64
+/* Profiled code addresses: [0, PROFILE_LIMIT), Thumb instructions 2-aligned. */
+#define PROFILE_LIMIT 0x100000u
+#define PROFILE_SLOTS (PROFILE_LIMIT / 2)
 
 static uint64_t begin_addr, end_addr;
 static uint64_t all_insns;      /* bumped inline by every instruction */
@@ -81,6 +90,11 @@ static bool inside;
 static uint64_t begins, ends, total;
 static uint64_t segments[MAX_SEGMENTS];
 static size_t n_segments;
+static const char *profile_path;
+static uint64_t profile_segment = 1;
+static uint64_t *pc_counts; /* live per-address counters */
+static uint64_t *pc_snap;   /* at open: copy; at close: the segment's delta */
+static bool profiled;
 
 static void on_begin(unsigned int vcpu, void *udata)
 {
@@ -90,6 +104,9 @@ static void on_begin(unsigned int vcpu, void *udata)
     if (!inside) {
         inside = true;
         seg_start = all_insns;
+        if (pc_counts && n_segments == profile_segment) {
+            memcpy(pc_snap, pc_counts, PROFILE_SLOTS * sizeof *pc_counts);
+        }
     }
 }
 
@@ -102,6 +119,12 @@ static void on_end(unsigned int vcpu, void *udata)
         uint64_t n = all_insns - seg_start;
         inside = false;
         total += n;
+        if (pc_counts && n_segments == profile_segment) {
+            for (size_t i = 0; i < PROFILE_SLOTS; i++) {
+                pc_snap[i] = pc_counts[i] - pc_snap[i];
+            }
+            profiled = true;
+        }
         if (n_segments < MAX_SEGMENTS) {
             segments[n_segments] = n;
         }
@@ -129,6 +152,10 @@ static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
         }
         qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64,
                                                    &all_insns, 1);
+        if (pc_counts && va < PROFILE_LIMIT) {
+            qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64,
+                                                       &pc_counts[va / 2], 1);
+        }
     }
 }
 
@@ -148,6 +175,20 @@ static void at_exit(qemu_plugin_id_t id, void *udata)
              n_segments, total, begins, ends, all_insns,
              inside ? " (a segment was still open at exit)" : "");
     qemu_plugin_outs(line);
+    if (pc_counts) {
+        FILE *f = profiled ? fopen(profile_path, "w") : NULL;
+        if (f) {
+            for (size_t i = 0; i < PROFILE_SLOTS; i++) {
+                if (pc_snap[i]) {
+                    fprintf(f, "0x%zx %" PRIu64 "\n", i * 2, pc_snap[i]);
+                }
+            }
+            fclose(f);
+        }
+        snprintf(line, sizeof line, "insn_count: profile segment=%" PRIu64 " %s\n",
+                 profile_segment, f ? "written" : "NOT written (segment missing or file error)");
+        qemu_plugin_outs(line);
+    }
 }
 
 static bool parse_addr(const char *arg, const char *key, uint64_t *out)
@@ -176,8 +217,14 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id,
             have_begin = true;
         } else if (parse_addr(argv[i], "end", &end_addr)) {
             have_end = true;
+        } else if (strncmp(argv[i], "profile=", 8) == 0 && argv[i][8] != '\0') {
+            profile_path = argv[i] + 8;
+        } else if (strncmp(argv[i], "profile_segment=", 16) == 0) {
+            profile_segment = strtoull(argv[i] + 16, NULL, 0);
         } else {
-            fprintf(stderr, "insn_count: bad argument '%s' (want begin=0x..,end=0x..)\n",
+            fprintf(stderr,
+                    "insn_count: bad argument '%s' (want begin=0x..,end=0x..[,profile=PATH]"
+                    "[,profile_segment=N])\n",
                     argv[i]);
             return -1;
         }
@@ -185,6 +232,14 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id,
     if (!have_begin || !have_end || begin_addr == end_addr) {
         fprintf(stderr, "insn_count: need distinct begin=ADDR and end=ADDR\n");
         return -1;
+    }
+    if (profile_path) {
+        pc_counts = calloc(PROFILE_SLOTS, sizeof *pc_counts);
+        pc_snap = calloc(PROFILE_SLOTS, sizeof *pc_snap);
+        if (!pc_counts || !pc_snap) {
+            fprintf(stderr, "insn_count: out of memory for the profile\n");
+            return -1;
+        }
     }
     qemu_plugin_register_vcpu_tb_trans_cb(id, tb_trans);
     qemu_plugin_register_atexit_cb(id, at_exit, NULL);
