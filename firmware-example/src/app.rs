@@ -256,6 +256,17 @@ where
         self.planner
     }
 
+    /// The scene the planner holds (the last accepted upload), if any.
+    pub fn scene(&self) -> Option<&SceneMsg> {
+        self.bufs.scene()
+    }
+
+    /// The planner and the scene it holds, together (e.g. to reload the
+    /// scene in a measured run outside the control loop).
+    pub fn planner_and_scene(&mut self) -> (&mut P, Option<&SceneMsg>) {
+        (self.planner, self.bufs.scene())
+    }
+
     /// The link, so a loopback ground side can inject and collect bytes.
     pub fn link_mut(&mut self) -> &mut L {
         &mut self.link
@@ -298,6 +309,9 @@ where
         consumed
     }
 
+    // Not inlined: the decoded command lives in this frame, not in
+    // `run_period`'s (see `handle`).
+    #[inline(never)]
     fn on_byte(&mut self, b: u8) {
         match self.bufs.rx.push(b) {
             RxEvent::Pending => {}
@@ -324,6 +338,10 @@ where
         self.stats.last_error = e.code();
     }
 
+    // Not inlined (nor are the senders below): the planner's `load_scene` is
+    // the deepest call of the image, made from here, so the locals of the
+    // reply encoders must not sit in the frames above it.
+    #[inline(never)]
     fn handle(&mut self, cmd: Command) -> Result<(), CommandError> {
         match cmd {
             Command::SceneUpload => {
@@ -408,6 +426,7 @@ where
         }
     }
 
+    #[inline(never)]
     fn send_status(&mut self) {
         let reply = ReplyRef::Status(self.status());
         let b = &mut *self.bufs;
@@ -420,6 +439,7 @@ where
         );
     }
 
+    #[inline(never)]
     fn send_result(&mut self) {
         let b = &mut *self.bufs;
         let Some(length) = self.planner.best(&mut b.waypoints) else {

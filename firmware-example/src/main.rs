@@ -15,6 +15,9 @@ fn main() {
 }
 
 #[cfg(target_os = "none")]
+// The f32 reference image (instruction counts) has no control loop: the
+// link, buffers and ground side are compiled but unused there.
+#[cfg_attr(feature = "f32-reference", allow(dead_code, unused_imports))]
 mod target {
     use core::convert::Infallible;
     use core::fmt;
@@ -24,11 +27,13 @@ mod target {
     use cortex_m_semihosting::{debug, hprintln};
     use embedded_hal::digital::{ErrorType, OutputPin};
     use firmware_example::app::{AppBuffers, AppError, Controller};
+    use firmware_example::core_planner::PlanError;
+    use firmware_example::decimal::Decimal9;
     use firmware_example::link::MemLink;
     use firmware_example::planner::{StepPlanner, paper_scene};
     use firmware_example::wire::{
         Algorithm, CommandRef, EncodeError, EncodeScratch, FrameReceiver, MAX_WIRE, PlanRequest,
-        PlanState, Preset, Reply, RxEvent, SceneMsg, WaypointsMsg, decode_reply, encode_command,
+        PlanState, Preset, Reply, RxEvent, WaypointsMsg, decode_reply, encode_command,
     };
     use static_cell::ConstStaticCell;
 
@@ -86,8 +91,11 @@ mod target {
     #[cfg(board_lm3s6965)]
     const CORE_HZ: u32 = 12_000_000;
 
-    /// Link: ground->fw holds one scene frame, fw->ground a waypoints+status pair.
-    type Link = MemLink<1024, 2048>;
+    /// Link queues. Ground->fw: the ground streams a frame as space frees
+    /// (like a UART feeding a FIFO), so this need not hold a whole scene
+    /// frame; fw->ground: one waypoints and one status reply of the largest
+    /// size (the ground drains them every period).
+    type Link = MemLink<256, 1024>;
     static LINK: ConstStaticCell<Link> = ConstStaticCell::new(Link::new());
     static APP_BUFS: ConstStaticCell<AppBuffers> = ConstStaticCell::new(AppBuffers::new());
     static GROUND: ConstStaticCell<Ground> = ConstStaticCell::new(Ground::new());
@@ -191,9 +199,10 @@ mod target {
     struct Ground {
         rx: FrameReceiver,
         scratch: EncodeScratch,
+        /// The frame being sent: `tx[sent..len]` is still to go.
         tx: [u8; MAX_WIRE + 1],
-        /// The scene the ground uploads.
-        scene: SceneMsg,
+        len: usize,
+        sent: usize,
         /// Decode slot for waypoint replies.
         slot: WaypointsMsg,
         /// Hash and exact length of the seed-1 plan of each preset (for the
@@ -208,31 +217,39 @@ mod target {
                 rx: FrameReceiver::new(),
                 scratch: EncodeScratch::new(),
                 tx: [0; MAX_WIRE + 1],
-                scene: SceneMsg::empty(),
+                len: 0,
+                sent: 0,
                 slot: WaypointsMsg::new(),
                 first: [None; 2],
                 bad_replies: 0,
             }
         }
 
-        fn send(&mut self, link: &mut Link, cmd: &CommandRef<'_>) -> Result<(), FwError> {
-            let n =
-                encode_command(cmd, &mut self.scratch, &mut self.tx).map_err(FwError::Encode)?;
-            Self::inject(link, &self.tx[..n])
-        }
-
-        fn upload_scene(&mut self, link: &mut Link) -> Result<(), FwError> {
-            let cmd = CommandRef::SceneUpload(&self.scene);
-            let n =
-                encode_command(&cmd, &mut self.scratch, &mut self.tx).map_err(FwError::Encode)?;
-            Self::inject(link, &self.tx[..n])
-        }
-
-        fn inject(link: &mut Link, frame: &[u8]) -> Result<(), FwError> {
-            if link.inject(frame) != frame.len() {
+        /// Encodes a command; its bytes go out with [`Ground::pump`].
+        fn send(&mut self, cmd: &CommandRef<'_>) -> Result<(), FwError> {
+            if self.sent < self.len {
                 return Err(FwError::LinkFull);
             }
+            self.len =
+                encode_command(cmd, &mut self.scratch, &mut self.tx).map_err(FwError::Encode)?;
+            self.sent = 0;
             Ok(())
+        }
+
+        /// Encodes the paper scene upload. Not inlined: the scene message
+        /// (about 0.7 KB) is on the stack only while it is encoded.
+        #[inline(never)]
+        fn send_paper_scene(&mut self) -> Result<(), FwError> {
+            let scene = paper_scene();
+            self.send(&CommandRef::SceneUpload(&scene))
+        }
+
+        /// Moves as many pending bytes into the link as fit; returns whether
+        /// the whole frame has gone.
+        fn pump(&mut self, link: &mut Link) -> bool {
+            let rest = self.tx.get(self.sent..self.len).unwrap_or(&[]);
+            self.sent += link.inject(rest);
+            self.sent >= self.len
         }
 
         /// Decodes every reply waiting in the link; returns whether a
@@ -401,11 +418,23 @@ mod target {
             core::mem::size_of::<Planner>()
         );
         selftests();
+        let planner = PLANNER.take();
+        #[cfg(not(feature = "f32-reference"))]
+        control_loop(planner)?;
+        #[cfg(feature = "f32-reference")]
+        plan_direct(planner)?;
+        memory_report()
+    }
 
+    /// The flight path: the scene and the plan requests arrive as frames
+    /// through the link, planning advances one slice per control period, the
+    /// waypoints go back as frames. Then the measured run.
+    #[cfg(not(feature = "f32-reference"))]
+    fn control_loop(planner: &mut Planner) -> Result<(), FwError> {
         let cp = cortex_m::Peripherals::take().ok_or(FwError::NoPeripherals)?;
         let delay = cortex_m::delay::Delay::new(cp.SYST, CORE_HZ);
         let mut ctl = Controller::new(
-            PLANNER.take(),
+            planner,
             APP_BUFS.take(),
             CountingPin::default(),
             delay,
@@ -413,13 +442,14 @@ mod target {
             PERIOD_NS,
         );
         let ground = GROUND.take();
-        ground.scene = paper_scene();
 
-        // Upload the scene through the link and let the loop take it in.
-        ground.upload_scene(ctl.link_mut())?;
-        for _ in 0..8 {
+        // Upload the scene through the link (streamed as the link's queue
+        // frees) and let the loop take it in.
+        ground.send_paper_scene()?;
+        for _ in 0..16 {
+            let all_sent = ground.pump(ctl.link_mut());
             ctl.run_period().map_err(FwError::App)?;
-            if ctl.link_mut().rx_pending() == 0 {
+            if all_sent && ctl.link_mut().rx_pending() == 0 {
                 break;
             }
         }
@@ -427,6 +457,7 @@ mod target {
         if ctl.state() != PlanState::SceneLoaded {
             return Err(FwError::SceneRejected);
         }
+        let scene_name = ctl.scene().map(|s| s.name.clone()).unwrap_or_default();
 
         let mut periods_total = 0u32;
         for (pi, preset) in PRESETS.into_iter().enumerate() {
@@ -436,10 +467,11 @@ mod target {
                     algorithm: Algorithm::Improved,
                     preset,
                 };
-                ground.send(ctl.link_mut(), &CommandRef::StartPlan(req))?;
+                ground.send(&CommandRef::StartPlan(req))?;
                 let mut got = false;
                 let mut done = false;
                 for _ in 0..MAX_PERIODS {
+                    ground.pump(ctl.link_mut());
                     ctl.run_period().map_err(FwError::App)?;
                     periods_total += 1;
                     let (w, state) = ground.drain(ctl.link_mut());
@@ -467,16 +499,7 @@ mod target {
                 if ctl.planner().hash() != Some(w.hash) {
                     return Err(FwError::HashMismatch(seed));
                 }
-                hprintln!(
-                    "PLAN scene={} seed={} length={} hash={:016x} preset={} algorithm=improved kernel={} waypoints={}",
-                    ground.scene.name,
-                    w.seed,
-                    length,
-                    w.hash,
-                    preset_name(preset),
-                    KERNEL_NAME,
-                    w.points.len()
-                );
+                print_plan(&scene_name, seed, length, w.hash, preset, w.points.len());
                 if seed == SEEDS[0] {
                     ground.first[pi] = Some((w.hash, length));
                 }
@@ -487,7 +510,9 @@ mod target {
             return Err(FwError::BadReplies(ground.bad_replies));
         }
 
-        measured_run(ctl.planner_mut(), &ground.scene, ground.first)?;
+        let (planner, scene) = ctl.planner_and_scene();
+        let scene = scene.ok_or(FwError::SceneRejected)?;
+        measured_run(planner, |p| p.load_scene(scene), ground.first)?;
 
         let (pin, _delay, _link) = ctl.release();
         hprintln!(
@@ -499,7 +524,72 @@ mod target {
             stats.commands_rejected,
             stats.link_errors
         );
-        memory_report()
+        Ok(())
+    }
+
+    /// The f32 reference image: its colony state (~21 KB instead of ~12 KB)
+    /// leaves no room in 64 KB for the control loop's buffers and link, so it
+    /// plans the same seeds by calling the planner directly, then runs the
+    /// same measured run. Its PLAN lines are `host-sim plan --kernel f32`'s.
+    #[cfg(feature = "f32-reference")]
+    fn plan_direct(planner: &mut Planner) -> Result<(), FwError> {
+        load_paper_scene(planner).map_err(FwError::Planner)?;
+        let mut first = [None; 2];
+        for (pi, preset) in PRESETS.into_iter().enumerate() {
+            for seed in SEEDS {
+                let req = PlanRequest {
+                    seed,
+                    algorithm: Algorithm::Improved,
+                    preset,
+                };
+                planner.start(&req).map_err(FwError::Planner)?;
+                let mut steps = 0u32;
+                while !planner.step().map_err(FwError::Planner)? {
+                    steps += 1;
+                    if steps >= MAX_STEPS {
+                        return Err(FwError::StepLimit);
+                    }
+                }
+                let length = planner.best_length().ok_or(FwError::PlanFailed(seed))?;
+                let hash = planner.hash().ok_or(FwError::PlanFailed(seed))?;
+                let points = planner.waypoint_count().unwrap_or(0);
+                print_plan("paper", seed, length, hash, preset, points);
+                if seed == SEEDS[0] {
+                    first[pi] = Some((hash, length));
+                }
+            }
+        }
+        measured_run(planner, load_paper_scene, first)
+    }
+
+    /// Loads the paper scene without keeping its message: the message is
+    /// built on the stack for `CorePlanner::stage_scene` only and is gone
+    /// before the grid build, the deepest call (the f32 image's RAM is full).
+    #[cfg(feature = "f32-reference")]
+    fn load_paper_scene(planner: &mut Planner) -> Result<(), PlanError> {
+        #[inline(never)]
+        fn stage(planner: &mut Planner) -> Result<(), PlanError> {
+            planner.stage_scene(&paper_scene())
+        }
+        stage(planner)?;
+        planner.build_staged()
+    }
+
+    /// One `PLAN` line (SPEC section 7's fields first). The length is the
+    /// planner's exact f64 (the one `host-sim` prints and the hash covers)
+    /// to 9 decimals, exactly rounded with integer arithmetic (no
+    /// `core::fmt` float code).
+    fn print_plan(scene: &str, seed: u64, length: f64, hash: u64, preset: Preset, points: usize) {
+        hprintln!(
+            "PLAN scene={} seed={} length={} hash={:016x} preset={} algorithm=improved kernel={} waypoints={}",
+            scene,
+            seed,
+            Decimal9(length),
+            hash,
+            preset_name(preset),
+            KERNEL_NAME,
+            points
+        );
     }
 
     fn preset_name(p: Preset) -> &'static str {
@@ -517,11 +607,11 @@ mod target {
     #[cfg(not(feature = "insn-calibrate"))]
     fn measured_run(
         planner: &mut Planner,
-        scene: &SceneMsg,
+        load: impl FnOnce(&mut Planner) -> Result<(), PlanError>,
         reference: [Option<(u64, f64)>; 2],
     ) -> Result<(), FwError> {
         spacearm_mark_begin();
-        let loaded = planner.load_scene(scene);
+        let loaded = load(planner);
         spacearm_mark_end();
         loaded.map_err(FwError::Planner)?;
         hprintln!("MEASURED segment=0 what=load_scene (scene checks + grid build)");
@@ -569,7 +659,7 @@ mod target {
     #[cfg(feature = "insn-calibrate")]
     fn measured_run(
         _planner: &mut Planner,
-        _scene: &SceneMsg,
+        _load: impl FnOnce(&mut Planner) -> Result<(), PlanError>,
         _reference: [Option<(u64, f64)>; 2],
     ) -> Result<(), FwError> {
         #[inline(never)]
