@@ -38,6 +38,7 @@ fn json_of(out: &Output) -> serde_json::Value {
 const IMPROVED: &str = "#1F77B4";
 const CLASSIC: &str = "#D62728";
 const OPTIMAL: &str = "#2CA02C";
+const SMOOTHED: &str = "#9467BD";
 const OBSTACLE: &str = "#505050";
 
 /// Number of `<tag ...>` elements whose attributes contain `attr`.
@@ -115,6 +116,8 @@ fn plot_renders_the_paper_scene_and_convergence_as_png_and_svg() {
     for alg in ["improved", "classic", "optimal"] {
         assert_eq!(v["paths"][alg]["valid"], true, "{alg}");
     }
+    let smoothed = v["paths"]["smoothed"]["length"].as_f64().unwrap();
+    assert!(smoothed <= v["paths"]["optimal"]["length"].as_f64().unwrap());
     assert!(
         v["convergence"]["improved"]["final_min"].as_f64().unwrap()
             >= v["optimum"].as_f64().unwrap() - 1e-9
@@ -130,7 +133,7 @@ fn plot_renders_the_paper_scene_and_convergence_as_png_and_svg() {
     // sample; each obstacle edge (3 frustums x 12) is drawn in each panel.
     let svg = std::fs::read_to_string(out_dir.join("paper-scene.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-    for color in [IMPROVED, CLASSIC, OPTIMAL] {
+    for color in [IMPROVED, CLASSIC, OPTIMAL, SMOOTHED] {
         let stroke = format!("stroke=\"{color}\"");
         assert_eq!(count(&svg, "polyline", &stroke), 3 + 1, "paths in {color}");
     }
@@ -140,6 +143,7 @@ fn plot_renders_the_paper_scene_and_convergence_as_png_and_svg() {
         "improved  L =",
         "classic  L =",
         "optimal  L =",
+        "smoothed  L =",
         "oblique view",
         "top view (x–y)",
         "side view (x–z)",

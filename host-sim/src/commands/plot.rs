@@ -22,11 +22,12 @@ use crate::cli::CommonFlags;
 use crate::error::CliError;
 use crate::output::{Mode, Report};
 use crate::planner::{
-    Method, Outcome, Prepared, Request, config_for, path_is_valid, run as run_plan,
+    Method, Outcome, Prepared, Request, SmoothOutcome, config_for, path_is_valid, run as run_plan,
+    run_smoothed,
 };
 use crate::plot::convergence::{ConvergenceFigure, Curve};
 use crate::plot::scene::{PathLine, SceneFigure, hull_edges};
-use crate::plot::{self, CLASSIC, Figure, IMPROVED, OPTIMAL};
+use crate::plot::{self, CLASSIC, Figure, IMPROVED, OPTIMAL, SMOOTHED};
 use crate::scene_file::SceneFile;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -126,6 +127,12 @@ pub fn run(a: &PlotArgs) -> Result<Report, CliError> {
         .filter(|m| *m != Method::Optimal)
         .collect();
     let optimum = run_plan(&p, &request(&p, Method::Optimal, a, 0))?;
+    // The optimum's path smoothed off the grid (issue 8), drawn with the optimum.
+    let smoothed = if methods.contains(&Method::Optimal) {
+        Some(run_smoothed(&p, &request(&p, Method::Optimal, a, 0))?.1)
+    } else {
+        None
+    };
     let bar = progress(a, colonies.len() as u64 * a.runs);
     let mut paths = Vec::new();
     for &m in &methods {
@@ -152,7 +159,7 @@ pub fn run(a: &PlotArgs) -> Result<Report, CliError> {
 
     let name = &p.file.name;
     let stem = file_stem(name);
-    let scene_fig = scene_figure(&p, seed, &paths);
+    let scene_fig = scene_figure(&p, seed, &paths, smoothed.as_ref());
     let mut images: Vec<(String, Vec<u8>)> = Vec::new();
     add_images(
         a,
@@ -215,6 +222,12 @@ pub fn run(a: &PlotArgs) -> Result<Report, CliError> {
             json!({ "length": o.length, "hash": o.hash_hex(), "valid": path_is_valid(&p, o) }),
         );
     }
+    if let Some(s) = &smoothed {
+        path_json.insert(
+            "smoothed".to_string(),
+            json!({ "length": s.length, "waypoints": s.world.len() }),
+        );
+    }
     let json = json!({
         "files": files,
         "scene": name,
@@ -227,6 +240,9 @@ pub fn run(a: &PlotArgs) -> Result<Report, CliError> {
     let mut text = String::new();
     for (m, o) in &paths {
         let _ = writeln!(text, "{:<9} length {:.4}", m.name(), o.length);
+    }
+    if let Some(s) = &smoothed {
+        let _ = writeln!(text, "{:<9} length {:.4}", "smoothed", s.length);
     }
     for f in &files {
         let _ = writeln!(text, "wrote {f}");
@@ -243,7 +259,12 @@ fn request(p: &Prepared, method: Method, a: &PlotArgs, seed: u64) -> Request {
     }
 }
 
-fn scene_figure(p: &Prepared, seed: u64, paths: &[(Method, Outcome)]) -> SceneFigure {
+fn scene_figure(
+    p: &Prepared,
+    seed: u64,
+    paths: &[(Method, Outcome)],
+    smoothed: Option<&SmoothOutcome>,
+) -> SceneFigure {
     let params = p.file.scene.params();
     let obstacles = p.file.scene.obstacles();
     let preset = if paths.iter().any(|(m, _)| *m == Method::Improved) {
@@ -269,6 +290,11 @@ fn scene_figure(p: &Prepared, seed: u64, paths: &[(Method, Outcome)]) -> SceneFi
                 color: color_of(*m),
                 points: o.world.clone(),
             })
+            .chain(smoothed.map(|s| PathLine {
+                label: format!("smoothed  L = {:.4}", s.length),
+                color: SMOOTHED,
+                points: s.world.clone(),
+            }))
             .collect(),
     }
 }

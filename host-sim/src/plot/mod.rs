@@ -25,6 +25,8 @@ pub const IMPROVED: RGBColor = RGBColor(31, 119, 180);
 pub const CLASSIC: RGBColor = RGBColor(214, 39, 40);
 /// Colour of the grid optimum.
 pub const OPTIMAL: RGBColor = RGBColor(44, 160, 44);
+/// Colour of the smoothed (off-grid) path.
+pub const SMOOTHED: RGBColor = RGBColor(148, 103, 189);
 /// Colour of obstacle edges.
 pub const OBSTACLE: RGBColor = RGBColor(80, 80, 80);
 
