@@ -13,10 +13,11 @@ use spacearm_core::reference::{
 };
 use std::hint::black_box;
 
-fn paper_grid() -> Box<SmallGrid> {
+/// The paper scene's grid with the heuristic `preset` runs on.
+fn paper_grid(preset: Preset) -> Box<SmallGrid> {
     let scene = paper_scene().expect("paper scene");
     let mut grid = Box::new(SmallGrid::new());
-    grid.build(&scene, Heuristic::Ratio).expect("paper grid");
+    grid.build(&scene, preset.heuristic()).expect("paper grid");
     grid
 }
 
@@ -32,21 +33,24 @@ fn grid_build(c: &mut Criterion) {
 }
 
 fn colonies(c: &mut Criterion) {
-    let grid = paper_grid();
     let mut colony = Box::new(SmallColony::new());
     let mut float = Box::new(SmallFloatColony::new());
+    // Each preset on its own grid; the classic colony on the paper preset's (ratio) grid.
     let cases = [
         (
             "improved_tuned_fixed",
+            Preset::Tuned,
             ColonyConfig::improved(Preset::Tuned),
         ),
         (
             "improved_paper_fixed",
+            Preset::Paper,
             ColonyConfig::improved(Preset::Paper),
         ),
-        ("classic_fixed", ColonyConfig::classic()),
+        ("classic_fixed", Preset::Paper, ColonyConfig::classic()),
     ];
-    for (name, cfg) in cases {
+    for (name, preset, cfg) in cases {
+        let grid = paper_grid(preset);
         c.bench_function(name, |b| {
             b.iter(|| {
                 colony.start(&grid, &cfg, black_box(7)).expect("start");
@@ -54,6 +58,7 @@ fn colonies(c: &mut Criterion) {
             })
         });
     }
+    let grid = paper_grid(Preset::Tuned);
     let cfg = ColonyConfig::improved(Preset::Tuned);
     c.bench_function("improved_tuned_f32", |b| {
         b.iter(|| {
@@ -64,7 +69,7 @@ fn colonies(c: &mut Criterion) {
 }
 
 fn optimum(c: &mut Criterion) {
-    let grid = paper_grid();
+    let grid = paper_grid(Preset::Paper);
     let mut dp = Box::new(SmallOptimum::new());
     c.bench_function("grid_optimum_dp", |b| {
         b.iter(|| {
