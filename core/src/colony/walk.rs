@@ -41,15 +41,17 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         let improved = self.config.algorithm == Algorithm::Improved;
         let mut at = grid.start();
         let mut len = K::LEN_ZERO;
+        // Cleared once per ant, not per decision: a roulette only reads what it wrote.
+        let mut wheel = Wheel::<K>::new();
         for m in 0..self.moves {
             let mask = grid.mask(at);
             if mask == 0 {
                 return Err(ColonyError::Stuck);
             }
             let o = if improved {
-                self.choose_improved(grid, rng, at, mask)
+                self.choose_improved(grid, rng, at, mask, &mut wheel)
             } else {
-                self.choose_classic(grid, rng, at, mask)
+                self.choose_classic(grid, rng, at, mask, &mut wheel)
             };
             if let Some(slot) = self.paths.get_mut(a).and_then(|p| p.get_mut(m)) {
                 *slot = o as u8;
@@ -114,6 +116,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         rng: &mut R,
         at: u32,
         mask: u64,
+        wheel: &mut Wheel<K>,
     ) -> usize {
         let greedy = u64::from(rng.next_u32()) < self.q0_threshold;
         if self.heuristic == Heuristic::Detour {
@@ -125,7 +128,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             return if greedy {
                 argmax::<K>(mask, weigh)
             } else {
-                roulette::<K, R>(mask, rng, weigh)
+                roulette::<K, R>(mask, rng, wheel, weigh)
             };
         }
         let weigh = |o: usize| {
@@ -144,7 +147,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         if greedy {
             argmax::<K>(mask, weigh)
         } else {
-            roulette::<K, R>(mask, rng, weigh)
+            roulette::<K, R>(mask, rng, wheel, weigh)
         }
     }
 
@@ -155,15 +158,16 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         rng: &mut R,
         at: u32,
         mask: u64,
+        wheel: &mut Wheel<K>,
     ) -> usize {
         if self.heuristic == Heuristic::Detour {
             let here = grid.eta(at);
-            return roulette::<K, R>(mask, rng, |o| {
+            return roulette::<K, R>(mask, rng, wheel, |o| {
                 let t = grid.target(at, o);
                 K::detour_weight(self.tau_at(t), self.detour_x(grid, here, t, o))
             });
         }
-        roulette::<K, R>(mask, rng, |o| {
+        roulette::<K, R>(mask, rng, wheel, |o| {
             let t = grid.target(at, o);
             K::classic_weight(
                 &self.consts,
@@ -219,10 +223,10 @@ fn argmax<K: Kernel>(mask: u64, weigh: impl Fn(usize) -> K::Weight) -> usize {
 fn roulette<K: Kernel, R: Rng>(
     mask: u64,
     rng: &mut R,
+    wheel: &mut Wheel<K>,
     weigh: impl Fn(usize) -> K::Weight,
 ) -> usize {
-    let mut offs = [0u8; MAX_OFFSETS];
-    let mut cum = [K::WEIGHT_ZERO; MAX_OFFSETS];
+    let Wheel { offs, cum } = wheel;
     let mut n = 0usize;
     let mut sum = K::WEIGHT_ZERO;
     for_each_bit(mask, |o| {
@@ -242,7 +246,22 @@ fn roulette<K: Kernel, R: Rng>(
     match pick {
         Some(i) => offs.get(i).map_or(first, |o| usize::from(*o)),
         // Only reachable through f32 rounding (r == sum): take the last positive weight.
-        None => last_positive::<K>(&offs, &cum, n).unwrap_or(first),
+        None => last_positive::<K>(offs, cum, n).unwrap_or(first),
+    }
+}
+
+/// The roulette wheel's candidates and running sums, reused across one ant's decisions.
+struct Wheel<K: Kernel> {
+    offs: [u8; MAX_OFFSETS],
+    cum: [K::Weight; MAX_OFFSETS],
+}
+
+impl<K: Kernel> Wheel<K> {
+    fn new() -> Self {
+        Wheel {
+            offs: [0; MAX_OFFSETS],
+            cum: [K::WEIGHT_ZERO; MAX_OFFSETS],
+        }
     }
 }
 
