@@ -58,7 +58,7 @@ pub enum Command {
     Plot(commands::plot::PlotArgs),
     /// Follow a planned path with the free-floating arm: J* tracking, joint limits, base drift.
     #[command(
-        after_help = "Examples:\n  host-sim track scenes/paper.toml\n  host-sim track scenes/paper.toml --json --csv paper-track.csv"
+        after_help = "Examples:\n  host-sim track scenes/paper.toml\n  host-sim track scenes/paper.toml --json --csv paper-track.csv\n  host-sim track scenes/paper.toml --plot plots              # plots/paper-track.{svg,png}\n  host-sim track scenes/paper.toml --plot docs/img --format png   # the committed docs/img/paper-track.png"
     )]
     Track(commands::track::TrackArgs),
 }

@@ -316,7 +316,7 @@ fn add_images(
 }
 
 /// A scene name made safe as a file name.
-fn file_stem(name: &str) -> String {
+pub(crate) fn file_stem(name: &str) -> String {
     let s: String = name
         .chars()
         .map(|c| {

@@ -1,7 +1,14 @@
 //! `host-sim track`: plan a path through a scene, place it in the arm's workspace, and follow
 //! it with the free-floating arm (issue 5, SPEC §6–7). The core's
 //! [`spacearm_core::tracking`] does the work; this module drives it period by period,
-//! records every sample, and reports.
+//! records every sample, and reports. With `--plot DIR` it also draws the run
+//! ([`crate::plot::track`]): joint angles, end-effector error and base attitude over time.
+//!
+//! The committed image `docs/img/paper-track.png` is made by (from the repository root):
+//!
+//! ```text
+//! cargo run --release -p host-sim -- track scenes/paper.toml --plot docs/img --format png
+//! ```
 
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -16,10 +23,12 @@ use spacearm_core::tracking::{
 };
 
 use crate::cli::CommonFlags;
+use crate::commands::plot::{ImageFormat, file_stem};
 use crate::error::CliError;
 use crate::model_file::load_model;
 use crate::output::{Mode, Report, points_json};
 use crate::planner::{HeuristicChoice, KernelChoice, Method, Prepared, Request, config_for};
+use crate::plot::track::TrackFigure;
 use crate::scene_file::{SceneFile, Workspace};
 
 /// Home pose the initial solve starts from (degrees): shoulder pitched 45° toward +x, elbow
@@ -66,6 +75,13 @@ pub struct TrackArgs {
     /// Write the trajectory (one row per control period) as CSV to FILE.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Draw joint angles, end-effector error and base attitude over time into DIR
+    /// (created if missing) as `NAME-track.{svg,png}`.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Image formats of `--plot`.
+    #[arg(long, value_enum, default_value_t = ImageFormat::Both, requires = "plot")]
+    pub format: ImageFormat,
     /// Output flags.
     #[command(flatten)]
     pub common: CommonFlags,
@@ -375,6 +391,11 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
     if !(a.hold.is_finite() && a.hold >= 0.0 && a.hold <= 3600.0) {
         return Err(CliError::input("--hold must be in [0, 3600] s"));
     }
+    if let Some(dir) = &a.plot {
+        // Before the run: a bad directory fails fast.
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::input(format!("{}: cannot create: {e}", dir.display())))?;
+    }
     let file = SceneFile::load(&a.scene)?;
     let model = load_model(a.model.as_deref()).map_err(CliError::input)?;
     let seed = a.seed.unwrap_or(file.seed);
@@ -410,11 +431,33 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
         f.write_all(trajectory_csv(&r.samples).as_bytes())
             .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))?;
     }
+    let plots = match &a.plot {
+        Some(dir) => {
+            let title = format!(
+                "{}: tracking the {} path (seed {seed}), {} samples at {} s",
+                file.name,
+                a.algorithm.name(),
+                r.samples.len(),
+                config.dt
+            );
+            let hold_start = (a.hold > 0.0).then_some(r.summary.duration_s - a.hold);
+            write_plots(
+                dir,
+                &file_stem(&file.name),
+                a.format,
+                &r,
+                &model.model,
+                title,
+                hold_start,
+            )?
+        }
+        None => Vec::new(),
+    };
     let s = &r.summary;
     let fq = r.final_base.orientation.quaternion();
     let final_quat = vec![fq.w, fq.i, fq.j, fq.k];
     let waypoints: Vec<[f64; 3]> = r.waypoints.iter().map(|p| [p.x, p.y, p.z]).collect();
-    let json = json!({
+    let mut json = json!({
         "max_position_error_m": s.max_position_error_m,
         "final_position_error_m": s.final_position_error_m,
         "base_attitude_drift_deg": s.base_attitude_drift_deg,
@@ -463,6 +506,9 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
         "end_effector_rotation_deg": s.end_effector_rotation_deg,
         "path_length_m": plan.length * workspace.scale,
     });
+    if a.plot.is_some() {
+        json["plots"] = json!(plots);
+    }
     let mut text = String::new();
     let _ = writeln!(
         text,
@@ -537,5 +583,42 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
     if let Some(p) = &a.csv {
         let _ = writeln!(text, "trajectory {}", p.display());
     }
+    for f in &plots {
+        let _ = writeln!(text, "plot       {f}");
+    }
     Ok(Report { json, text })
+}
+
+/// Draws the run into `dir` (which exists) as `STEM-track.{svg,png}` (as `format` asks);
+/// returns the files written.
+fn write_plots(
+    dir: &std::path::Path,
+    stem: &str,
+    format: ImageFormat,
+    r: &TrackRun,
+    model: &Model<f64>,
+    title: String,
+    hold_start: Option<f64>,
+) -> Result<Vec<String>, CliError> {
+    let what = "tracking figure";
+    let fig = TrackFigure::of(title, &r.samples, &model.params().limits, hold_start)
+        .ok_or_else(|| CliError::internal("the run has no samples to plot"))?;
+    let mut images: Vec<(String, Vec<u8>)> = Vec::new();
+    if format != ImageFormat::Png {
+        images.push((
+            format!("{stem}-track.svg"),
+            crate::plot::svg(what, &fig)?.into_bytes(),
+        ));
+    }
+    if format != ImageFormat::Svg {
+        images.push((format!("{stem}-track.png"), crate::plot::png(what, &fig)?));
+    }
+    let mut files = Vec::new();
+    for (name, bytes) in &images {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes)
+            .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))?;
+        files.push(path.display().to_string());
+    }
+    Ok(files)
 }

@@ -1,6 +1,7 @@
 //! Figures drawn with plotters: [`scene`] (obstacles and paths in an oblique 3D view with
-//! top and side projections) and [`convergence`] (best length per iteration, the paper's
-//! Figs. 8 and 10).
+//! top and side projections), [`convergence`] (best length per iteration, the paper's
+//! Figs. 8 and 10) and [`track`] (joint angles, end-effector error and base attitude over
+//! the time of a `host-sim track` run).
 //!
 //! A figure is drawn in memory twice, once into SVG text and once into an RGB buffer that
 //! `png` encodes, so that drawing errors and file errors are told apart. Text is laid out
@@ -10,6 +11,7 @@
 
 pub mod convergence;
 pub mod scene;
+pub mod track;
 
 use crate::error::CliError;
 use plotters::coord::Shift;
