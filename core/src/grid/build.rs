@@ -82,11 +82,14 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
                 capacity: P as u32,
             });
         }
-        let ctx = Ctx {
+        // The context owns the one copy of the offset tables on the stack, filled in place;
+        // the grid's copy is written once at the end.
+        let mut ctx = Ctx {
             scene,
             frame,
-            offsets: Offsets::build(&frame, scene.params().window),
+            offsets: Offsets::new(),
         };
+        ctx.offsets.rebuild(&frame, scene.params().window);
         let start = frame.index(frame.start()).unwrap_or(0);
         let goal = frame.index(frame.goal()).unwrap_or(0);
         let free = self.mark_free(&ctx);
@@ -94,7 +97,7 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
         self.mark_live(&ctx, start);
         let live = self.rank_live(points)?;
         self.fill_tables(&ctx, goal, heuristic, lambda);
-        self.offsets = ctx.offsets;
+        self.offsets.clone_from(&ctx.offsets);
         let detour = (heuristic == Heuristic::Detour).then_some(lambda);
         self.offsets.set_detour(detour, frame.step()[0]);
         self.heuristic = heuristic;

@@ -54,8 +54,18 @@ impl Offsets {
     }
 
     /// Tables for `window` on `frame`. The scene guarantees `(2a+1)(2b+1) <= MAX_OFFSETS`.
+    #[cfg(test)]
     pub(crate) fn build(frame: &Frame, window: [u16; 2]) -> Self {
         let mut t = Offsets::new();
+        t.rebuild(frame, window);
+        t
+    }
+
+    /// [`Offsets::build`] in place: the tables are 2 KB, which a microcontroller's stack
+    /// should not carry as a temporary.
+    pub(crate) fn rebuild(&mut self, frame: &Frame, window: [u16; 2]) {
+        *self = Offsets::new();
+        let t = self;
         let (wa, wb) = (i32::from(window[0]), i32::from(window[1]));
         let [_, rows, cols] = frame.dims();
         let h = frame.step();
@@ -91,7 +101,6 @@ impl Offsets {
             set(&mut t.inv_len, o, quantize_ratio(d_min / d));
             set(&mut t.len_ratio, o, quantize_ratio(d / t.d_max));
         }
-        t
     }
 
     /// Number of offsets in the window.
