@@ -56,7 +56,9 @@ use spacearm_core::reference::{SmallGrid, SmallPath};
 use spacearm_core::scene::{MainAxis as CoreAxis, Scene, SceneError, SceneParams};
 
 use crate::planner::StepPlanner;
-use crate::wire::{self, MAX_VERTICES, MAX_WAYPOINTS, ObstacleMsg, PlanRequest, SceneMsg};
+use crate::wire::{
+    self, GridHeuristic, MAX_VERTICES, MAX_WAYPOINTS, ObstacleMsg, PlanRequest, SceneMsg,
+};
 
 /// Obstacles the planner accepts in one scene. The wire allows
 /// [`wire::MAX_OBSTACLES`]; a core `Scene` of this many obstacles must fit in
@@ -174,6 +176,9 @@ pub struct CorePlanner<K: Kernel = Fixed> {
     grid: SmallGrid,
     work: Work<K>,
     phase: Phase,
+    /// The heuristic of the staged scene, for the grid build
+    /// (`Heuristic::Ratio` is discriminant 0: `new()` stays all zero bytes).
+    heuristic: Heuristic,
     seed: u64,
 }
 
@@ -187,6 +192,7 @@ impl<K: Kernel> CorePlanner<K> {
             grid: SmallGrid::new(),
             work: Self::FRESH,
             phase: Phase::NoScene,
+            heuristic: Heuristic::Ratio,
             seed: 0,
         }
     }
@@ -244,6 +250,7 @@ impl<K: Kernel> CorePlanner<K> {
         // Cannot fail now (it passed the same checks above); if it somehow
         // did, the slot holds an idle colony and the planner has no scene.
         self.phase = Phase::NoScene;
+        self.heuristic = core_heuristic(msg.heuristic);
         self.commit_scene(msg, params)
     }
 
@@ -299,7 +306,9 @@ impl<K: Kernel> CorePlanner<K> {
         let Work::Scene(scene) = &self.work else {
             return Err(GridError::Scene(SceneError::GridTooLarge));
         };
-        self.grid.build(scene, Heuristic::Ratio).map(|_| ())
+        // `Heuristic::Detour` with the core's default sharpness λ, as
+        // `host-sim plan` builds it.
+        self.grid.build(scene, self.heuristic).map(|_| ())
     }
 
     fn colony(&self) -> Option<&ColonyOf<K>> {
@@ -324,6 +333,31 @@ impl<K: Kernel> Default for CorePlanner<K> {
 }
 
 pub use crate::decimal::widen;
+
+/// The core's heuristic for a wire heuristic.
+pub const fn core_heuristic(h: GridHeuristic) -> Heuristic {
+    match h {
+        GridHeuristic::Ratio => Heuristic::Ratio,
+        GridHeuristic::Product => Heuristic::Product,
+        GridHeuristic::Detour => Heuristic::Detour,
+    }
+}
+
+/// The grid heuristic a preset is meant for (the core's `Preset::heuristic`:
+/// `paper` on ratio, `tuned` on detour), as the ground puts it in a scene
+/// upload so the firmware plans that preset on the grid `host-sim plan
+/// --preset` builds.
+pub const fn preset_heuristic(p: wire::Preset) -> GridHeuristic {
+    let core = match p {
+        wire::Preset::Paper => CorePreset::Paper,
+        wire::Preset::Tuned => CorePreset::Tuned,
+    };
+    match core.heuristic() {
+        Heuristic::Ratio => GridHeuristic::Ratio,
+        Heuristic::Product => GridHeuristic::Product,
+        Heuristic::Detour => GridHeuristic::Detour,
+    }
+}
 
 fn widen3(v: [f32; 3]) -> [f64; 3] {
     [widen(v[0]), widen(v[1]), widen(v[2])]
@@ -481,5 +515,60 @@ mod tests {
         while !p.step().unwrap() {}
         // The seed-1 paper-preset hash host-sim prints for scenes/paper.toml.
         assert_eq!(p.hash(), Some(0x4b30_c5ec_5f87_0b0c));
+        assert_eq!(p.grid().heuristic(), Heuristic::Ratio);
+    }
+
+    #[test]
+    fn presets_map_to_the_cores_grid_heuristics() {
+        assert_eq!(preset_heuristic(wire::Preset::Paper), GridHeuristic::Ratio);
+        assert_eq!(preset_heuristic(wire::Preset::Tuned), GridHeuristic::Detour);
+        for p in [wire::Preset::Paper, wire::Preset::Tuned] {
+            let core = match p {
+                wire::Preset::Paper => CorePreset::Paper,
+                wire::Preset::Tuned => CorePreset::Tuned,
+            };
+            assert_eq!(core_heuristic(preset_heuristic(p)), core.heuristic());
+        }
+    }
+
+    /// The scene's heuristic byte selects the grid: a detour upload builds a
+    /// detour grid (with the core's default lambda), like `host-sim plan
+    /// --preset tuned`, and the tuned plan on it is the core's.
+    #[test]
+    fn builds_the_grid_with_the_uploaded_heuristic() {
+        use spacearm_core::grid::DETOUR_LAMBDA;
+        let mut p = std::boxed::Box::new(CorePlanner::<Fixed>::new());
+        let mut scene = crate::planner::paper_scene();
+        scene.heuristic = GridHeuristic::Detour;
+        p.load_scene(&scene).unwrap();
+        assert_eq!(p.grid().heuristic(), Heuristic::Detour);
+        assert_eq!(p.grid().detour_lambda(), Some(DETOUR_LAMBDA));
+        let req = PlanRequest {
+            seed: 1,
+            algorithm: wire::Algorithm::Improved,
+            preset: wire::Preset::Tuned,
+        };
+        p.start(&req).unwrap();
+        while !p.step().unwrap() {}
+        let fw = p.hash();
+
+        // The core directly, on its own detour grid.
+        let mut core_scene = std::boxed::Box::new(Scene::<SCENE_OBSTACLES>::new());
+        let verts: std::vec::Vec<Vertices> = scene.obstacles.iter().map(widen_vertices).collect();
+        let refs: std::vec::Vec<&[[f64; 3]]> = verts.iter().map(|v| v.as_slice()).collect();
+        core_scene.rebuild(scene_params(&scene), &refs).unwrap();
+        let mut grid = std::boxed::Box::new(SmallGrid::new());
+        grid.build(&core_scene, CorePreset::Tuned.heuristic())
+            .unwrap();
+        let mut colony = std::boxed::Box::new(ColonyOf::<Fixed>::new());
+        let config = ColonyConfig::for_algorithm(CoreAlgorithm::Improved, CorePreset::Tuned);
+        colony.start(&grid, &config, 1).unwrap();
+        while !colony.step(&grid).unwrap().done {}
+        let path: SmallPath = colony.best_path(&grid).unwrap();
+        assert_eq!(fw, Some(path.hash(&grid)));
+
+        // Back to ratio with the next upload.
+        p.load_scene(&crate::planner::paper_scene()).unwrap();
+        assert_eq!(p.grid().heuristic(), Heuristic::Ratio);
     }
 }

@@ -35,7 +35,7 @@
 //!
 //! | type | direction | payload |
 //! |------|-----------|---------|
-//! | 0x01 scene upload | ground -> fw | `name_len:u8 (1..=16) name (printable ASCII, no '=') main_axis:u8 (0 x, 1 start-goal) bounds_min:3f bounds_max:3f spacing:3f window:2u8 clearance:f start:3f goal:3f n_obst:u8 (<=6) { n_vert:u8 (4..=8) vert:3f * n_vert } * n_obst` |
+//! | 0x01 scene upload | ground -> fw | `name_len:u8 (1..=16) name (printable ASCII, no '=') main_axis:u8 (0 x, 1 start-goal) heuristic:u8 (0 ratio, 1 product, 2 detour) bounds_min:3f bounds_max:3f spacing:3f window:2u8 clearance:f start:3f goal:3f n_obst:u8 (<=6) { n_vert:u8 (4..=8) vert:3f * n_vert } * n_obst` |
 //! | 0x02 obstacle update | ground -> fw | `index:u8 n_vert:u8 vert:3f * n_vert` (index = count appends) |
 //! | 0x03 start plan | ground -> fw | `seed:u64 algorithm:u8 (0 improved, 1 classic, 2 optimal) preset:u8 (0 paper, 1 tuned)` |
 //! | 0x04 status request | ground -> fw | empty |

@@ -27,13 +27,13 @@ mod target {
     use cortex_m_semihosting::{debug, hprintln};
     use embedded_hal::digital::{ErrorType, OutputPin};
     use firmware_example::app::{AppBuffers, AppError, Controller};
-    use firmware_example::core_planner::PlanError;
+    use firmware_example::core_planner::{PlanError, preset_heuristic};
     use firmware_example::decimal::Decimal9;
     use firmware_example::link::MemLink;
     use firmware_example::planner::{StepPlanner, paper_scene};
     use firmware_example::wire::{
-        Algorithm, CommandRef, EncodeError, EncodeScratch, FrameReceiver, MAX_WIRE, PlanRequest,
-        PlanState, Preset, Reply, RxEvent, WaypointsMsg, decode_reply, encode_command,
+        Algorithm, CommandRef, EncodeError, EncodeScratch, FrameReceiver, GridHeuristic, MAX_WIRE,
+        PlanRequest, PlanState, Preset, Reply, RxEvent, WaypointsMsg, decode_reply, encode_command,
     };
     use static_cell::ConstStaticCell;
 
@@ -236,11 +236,13 @@ mod target {
             Ok(())
         }
 
-        /// Encodes the paper scene upload. Not inlined: the scene message
-        /// (about 0.7 KB) is on the stack only while it is encoded.
+        /// Encodes the paper scene upload with the grid heuristic
+        /// `heuristic`. Not inlined: the scene message (about 0.7 KB) is on
+        /// the stack only while it is encoded.
         #[inline(never)]
-        fn send_paper_scene(&mut self) -> Result<(), FwError> {
-            let scene = paper_scene();
+        fn send_paper_scene(&mut self, heuristic: GridHeuristic) -> Result<(), FwError> {
+            let mut scene = paper_scene();
+            scene.heuristic = heuristic;
             self.send(&CommandRef::SceneUpload(&scene))
         }
 
@@ -285,6 +287,7 @@ mod target {
         LinkFull,
         BadReplies(u32),
         SceneRejected,
+        WrongGrid,
         Timeout(u64),
         PlanFailed(u64),
         HashMismatch(u64),
@@ -303,6 +306,7 @@ mod target {
                 FwError::LinkFull => f.write_str("link queue full"),
                 FwError::BadReplies(n) => write!(f, "{n} undecodable replies"),
                 FwError::SceneRejected => f.write_str("scene upload rejected"),
+                FwError::WrongGrid => f.write_str("grid built with another heuristic"),
                 FwError::Timeout(s) => {
                     write!(f, "seed {s}: no result within {MAX_PERIODS} periods")
                 }
@@ -443,24 +447,27 @@ mod target {
         );
         let ground = GROUND.take();
 
-        // Upload the scene through the link (streamed as the link's queue
-        // frees) and let the loop take it in.
-        ground.send_paper_scene()?;
-        for _ in 0..16 {
-            let all_sent = ground.pump(ctl.link_mut());
-            ctl.run_period().map_err(FwError::App)?;
-            if all_sent && ctl.link_mut().rx_pending() == 0 {
-                break;
-            }
-        }
-        let _ = ground.drain(ctl.link_mut());
-        if ctl.state() != PlanState::SceneLoaded {
-            return Err(FwError::SceneRejected);
-        }
-        let scene_name = ctl.scene().map(|s| s.name.clone()).unwrap_or_default();
-
         let mut periods_total = 0u32;
         for (pi, preset) in PRESETS.into_iter().enumerate() {
+            // Upload the scene with this preset's grid heuristic through the
+            // link (streamed as the link's queue frees) and let the loop take
+            // it in: each preset is planned on its own grid, as `host-sim
+            // plan --preset` builds it.
+            let heuristic = preset_heuristic(preset);
+            ground.send_paper_scene(heuristic)?;
+            for _ in 0..16 {
+                let all_sent = ground.pump(ctl.link_mut());
+                ctl.run_period().map_err(FwError::App)?;
+                if all_sent && ctl.link_mut().rx_pending() == 0 {
+                    break;
+                }
+            }
+            let _ = ground.drain(ctl.link_mut());
+            if ctl.state() != PlanState::SceneLoaded {
+                return Err(FwError::SceneRejected);
+            }
+            check_grid(ctl.planner(), heuristic)?;
+            let scene_name = ctl.scene().map(|s| s.name.clone()).unwrap_or_default();
             for seed in SEEDS {
                 let req = PlanRequest {
                     seed,
@@ -510,9 +517,7 @@ mod target {
             return Err(FwError::BadReplies(ground.bad_replies));
         }
 
-        let (planner, scene) = ctl.planner_and_scene();
-        let scene = scene.ok_or(FwError::SceneRejected)?;
-        measured_run(planner, |p| p.load_scene(scene), ground.first)?;
+        measured_run(ctl.planner_mut(), ground.first)?;
 
         let (pin, _delay, _link) = ctl.release();
         hprintln!(
@@ -533,9 +538,12 @@ mod target {
     /// same measured run. Its PLAN lines are `host-sim plan --kernel f32`'s.
     #[cfg(feature = "f32-reference")]
     fn plan_direct(planner: &mut Planner) -> Result<(), FwError> {
-        load_paper_scene(planner).map_err(FwError::Planner)?;
         let mut first = [None; 2];
         for (pi, preset) in PRESETS.into_iter().enumerate() {
+            // Each preset on its own grid, as in the control-loop image.
+            let heuristic = preset_heuristic(preset);
+            load_paper_scene(planner, heuristic).map_err(FwError::Planner)?;
+            check_grid(planner, heuristic)?;
             for seed in SEEDS {
                 let req = PlanRequest {
                     seed,
@@ -559,20 +567,42 @@ mod target {
                 }
             }
         }
-        measured_run(planner, load_paper_scene, first)
+        measured_run(planner, first)
     }
 
-    /// Loads the paper scene without keeping its message: the message is
-    /// built on the stack for `CorePlanner::stage_scene` only and is gone
-    /// before the grid build, the deepest call (the f32 image's RAM is full).
-    #[cfg(feature = "f32-reference")]
-    fn load_paper_scene(planner: &mut Planner) -> Result<(), PlanError> {
+    /// Loads the paper scene with grid heuristic `heuristic` (what
+    /// `load_scene` of its upload does) without keeping its message: the
+    /// message is built on the stack for `CorePlanner::stage_scene` only and
+    /// is gone before the grid build, the deepest call (the f32 image's RAM
+    /// is full; the control-loop image's measured run uses it too, so both
+    /// measure the same code).
+    fn load_paper_scene(planner: &mut Planner, heuristic: GridHeuristic) -> Result<(), PlanError> {
         #[inline(never)]
-        fn stage(planner: &mut Planner) -> Result<(), PlanError> {
-            planner.stage_scene(&paper_scene())
+        fn stage(planner: &mut Planner, heuristic: GridHeuristic) -> Result<(), PlanError> {
+            let mut scene = paper_scene();
+            scene.heuristic = heuristic;
+            planner.stage_scene(&scene)
         }
-        stage(planner)?;
+        stage(planner, heuristic)?;
         planner.build_staged()
+    }
+
+    /// Fails unless the planner's grid was built with `heuristic`.
+    fn check_grid(planner: &Planner, heuristic: GridHeuristic) -> Result<(), FwError> {
+        let want = firmware_example::core_planner::core_heuristic(heuristic);
+        if planner.grid().heuristic() == want {
+            Ok(())
+        } else {
+            Err(FwError::WrongGrid)
+        }
+    }
+
+    fn heuristic_name(h: GridHeuristic) -> &'static str {
+        match h {
+            GridHeuristic::Ratio => "ratio",
+            GridHeuristic::Product => "product",
+            GridHeuristic::Detour => "detour",
+        }
     }
 
     /// One `PLAN` line (SPEC section 7's fields first). The length is the
@@ -600,22 +630,36 @@ mod target {
     }
 
     /// The planner alone between the instruction-count markers, outside the
-    /// control loop (no link, no delay), in three segments: 0 = `load_scene`
-    /// (scene validation + grid build), 1 = one full improved run (start + all
-    /// iterations) with the paper preset, 2 = the same with the tuned preset,
-    /// both seed 1 and checked bit-for-bit against the control-loop runs.
+    /// control loop (no link, no delay), in four segments: 0 = `load_scene`
+    /// of the paper preset's grid (scene validation + ratio grid build), 1 =
+    /// one full improved run (start + all iterations) with the paper preset
+    /// on it, 2 = the same with the tuned preset on its detour grid (loaded,
+    /// unmeasured, between 1 and 2), 3 = `load_scene` of the detour grid
+    /// again, measured (the plugin numbers segments in time order). Runs are
+    /// seed 1, checked bit-for-bit against the control-loop runs.
     #[cfg(not(feature = "insn-calibrate"))]
     fn measured_run(
         planner: &mut Planner,
-        load: impl FnOnce(&mut Planner) -> Result<(), PlanError>,
         reference: [Option<(u64, f64)>; 2],
     ) -> Result<(), FwError> {
+        let ratio = preset_heuristic(Preset::Paper);
         spacearm_mark_begin();
-        let loaded = load(planner);
+        let loaded = load_paper_scene(planner, ratio);
         spacearm_mark_end();
         loaded.map_err(FwError::Planner)?;
-        hprintln!("MEASURED segment=0 what=load_scene (scene checks + grid build)");
+        check_grid(planner, ratio)?;
+        hprintln!(
+            "MEASURED segment=0 what=load_scene heuristic={} (scene checks + grid build)",
+            heuristic_name(ratio)
+        );
         for (pi, preset) in PRESETS.into_iter().enumerate() {
+            let heuristic = preset_heuristic(preset);
+            if planner.grid().heuristic()
+                != firmware_example::core_planner::core_heuristic(heuristic)
+            {
+                load_paper_scene(planner, heuristic).map_err(FwError::Planner)?;
+                check_grid(planner, heuristic)?;
+            }
             let req = PlanRequest {
                 seed: SEEDS[0],
                 algorithm: Algorithm::Improved,
@@ -636,9 +680,10 @@ mod target {
             spacearm_mark_end();
             let hash = planner.hash();
             hprintln!(
-                "MEASURED segment={} what=run preset={} seed={} slices={} hash={:016x}",
+                "MEASURED segment={} what=run preset={} heuristic={} seed={} slices={} hash={:016x}",
                 pi + 1,
                 preset_name(preset),
+                heuristic_name(heuristic),
                 req.seed,
                 steps,
                 hash.unwrap_or(0)
@@ -650,6 +695,16 @@ mod target {
                 _ => return Err(FwError::Nondeterministic),
             }
         }
+        let detour = preset_heuristic(Preset::Tuned);
+        spacearm_mark_begin();
+        let loaded = load_paper_scene(planner, detour);
+        spacearm_mark_end();
+        loaded.map_err(FwError::Planner)?;
+        check_grid(planner, detour)?;
+        hprintln!(
+            "MEASURED segment=3 what=load_scene heuristic={} (scene checks + grid build)",
+            heuristic_name(detour)
+        );
         Ok(())
     }
 
@@ -659,7 +714,6 @@ mod target {
     #[cfg(feature = "insn-calibrate")]
     fn measured_run(
         _planner: &mut Planner,
-        _load: impl FnOnce(&mut Planner) -> Result<(), PlanError>,
         _reference: [Option<(u64, f64)>; 2],
     ) -> Result<(), FwError> {
         #[inline(never)]

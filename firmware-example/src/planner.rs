@@ -10,7 +10,7 @@ use core::fmt;
 
 use heapless::Vec;
 
-use crate::wire::{MAX_WAYPOINTS, MainAxis, ObstacleMsg, PlanRequest, SceneMsg};
+use crate::wire::{GridHeuristic, MAX_WAYPOINTS, MainAxis, ObstacleMsg, PlanRequest, SceneMsg};
 
 /// What the control loop needs from a planner: bounded work per call.
 ///
@@ -211,7 +211,9 @@ impl StepPlanner for DummyPlanner {
 /// core's [`PAPER_PARAMS`](spacearm_core::reference::PAPER_PARAMS) and
 /// [`PAPER_OBSTACLES`](spacearm_core::reference::PAPER_OBSTACLES) narrowed to
 /// the wire's `f32` (every value is a short decimal, so
-/// [`crate::core_planner::widen`] recovers the exact `f64`).
+/// [`crate::core_planner::widen`] recovers the exact `f64`), with the grid
+/// heuristic [`GridHeuristic::Ratio`] (the `paper` preset's; set
+/// `heuristic` to [`crate::core_planner::preset_heuristic`] of another preset).
 pub fn paper_scene() -> SceneMsg {
     use spacearm_core::reference::{PAPER_OBSTACLES, PAPER_PARAMS as P};
     let f3 = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32];
@@ -233,6 +235,7 @@ pub fn paper_scene() -> SceneMsg {
             spacearm_core::scene::MainAxis::X => MainAxis::X,
             spacearm_core::scene::MainAxis::StartGoal => MainAxis::StartGoal,
         },
+        heuristic: GridHeuristic::Ratio,
         bounds_min: f3(P.bounds_min),
         bounds_max: f3(P.bounds_max),
         spacing: f3(P.spacing),

@@ -149,6 +149,43 @@ pub enum MainAxis {
     StartGoal,
 }
 
+/// Which heuristic the grid's η table is built with (SPEC section 3; the
+/// core's `Heuristic`). Each ACO preset is meant for one grid: `paper` on
+/// [`GridHeuristic::Ratio`], `tuned` on [`GridHeuristic::Detour`] (the core's
+/// `Preset::heuristic`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum GridHeuristic {
+    /// η = S / (D·Q), the SPEC default (wire byte 0, so an all-zero scene
+    /// message means this).
+    #[default]
+    Ratio,
+    /// The paper's literal H = D·S·Q (wire byte 1).
+    Product,
+    /// The lookahead heuristic with the core's default sharpness λ (wire byte 2).
+    Detour,
+}
+
+impl GridHeuristic {
+    /// The wire byte.
+    pub const fn to_byte(self) -> u8 {
+        match self {
+            GridHeuristic::Ratio => 0,
+            GridHeuristic::Product => 1,
+            GridHeuristic::Detour => 2,
+        }
+    }
+
+    /// The heuristic for a wire byte, `None` for an unknown byte.
+    pub const fn from_byte(b: u8) -> Option<Self> {
+        match b {
+            0 => Some(GridHeuristic::Ratio),
+            1 => Some(GridHeuristic::Product),
+            2 => Some(GridHeuristic::Detour),
+            _ => None,
+        }
+    }
+}
+
 /// One convex obstacle: the hull of its vertices.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObstacleMsg {
@@ -164,6 +201,8 @@ pub struct SceneMsg {
     pub name: heapless::String<MAX_NAME>,
     /// Plane orientation.
     pub main_axis: MainAxis,
+    /// Heuristic the grid is built with (default [`GridHeuristic::Ratio`]).
+    pub heuristic: GridHeuristic,
     /// World box minimum corner.
     pub bounds_min: [f32; 3],
     /// World box maximum corner.
@@ -189,6 +228,7 @@ impl SceneMsg {
         Self {
             name: heapless::String::new(),
             main_axis: MainAxis::X,
+            heuristic: GridHeuristic::Ratio,
             bounds_min: [0.0; 3],
             bounds_max: [0.0; 3],
             spacing: [0.0; 3],
@@ -516,6 +556,7 @@ fn write_scene(w: &mut Writer<'_>, s: &SceneMsg) -> Result<(), EncodeError> {
         MainAxis::X => 0,
         MainAxis::StartGoal => 1,
     })?;
+    w.u8(s.heuristic.to_byte())?;
     w.vec3(&s.bounds_min)?;
     w.vec3(&s.bounds_max)?;
     w.vec3(&s.spacing)?;
@@ -554,6 +595,7 @@ fn read_scene_into(r: &mut Reader<'_>, s: &mut SceneMsg) -> Result<(), FrameErro
         1 => MainAxis::StartGoal,
         _ => return Err(FrameError::BadPayload),
     };
+    s.heuristic = GridHeuristic::from_byte(r.u8()?).ok_or(FrameError::BadPayload)?;
     s.bounds_min = r.vec3()?;
     s.bounds_max = r.vec3()?;
     s.spacing = r.vec3()?;

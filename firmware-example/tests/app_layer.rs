@@ -10,9 +10,9 @@ use firmware_example::app::{AppBuffers, Controller, RX_BUDGET};
 use firmware_example::link::MemLink;
 use firmware_example::planner::{DummyPlanner, StepPlanner, paper_scene};
 use firmware_example::wire::{
-    Algorithm, Command, CommandRef, EncodeScratch, FrameError, FrameReceiver, MAX_WIRE,
-    ObstacleMsg, PlanRequest, PlanState, Preset, Reply, ReplyRef, RxEvent, SceneMsg, StatusMsg,
-    WaypointsMsg, decode_command, decode_reply, encode_command, encode_reply, msg_type,
+    Algorithm, Command, CommandRef, EncodeScratch, FrameError, FrameReceiver, GridHeuristic,
+    MAX_WIRE, ObstacleMsg, PlanRequest, PlanState, Preset, Reply, ReplyRef, RxEvent, SceneMsg,
+    StatusMsg, WaypointsMsg, decode_command, decode_reply, encode_command, encode_reply, msg_type,
 };
 
 type Link = MemLink<4096, 4096>;
@@ -358,6 +358,58 @@ fn unknown_type_and_bad_payload_are_rejected() {
     p.extend_from_slice(&[0, 0]);
     fix_crc(&mut p);
     assert_rejected(&wire(&p), FrameError::BadPayload, 1);
+}
+
+/// Offset of the heuristic byte in a scene upload body: type, len:u16,
+/// name_len, name, main_axis, then the heuristic.
+fn heuristic_at(scene: &SceneMsg) -> usize {
+    3 + 1 + scene.name.len() + 1
+}
+
+#[test]
+fn scene_heuristic_round_trips_and_defaults_to_ratio() {
+    assert_eq!(SceneMsg::empty().heuristic, GridHeuristic::Ratio);
+    assert_eq!(GridHeuristic::default(), GridHeuristic::Ratio);
+    assert_eq!(paper_scene().heuristic, GridHeuristic::Ratio);
+    let mut slot = SceneMsg::empty();
+    for (h, byte) in [
+        (GridHeuristic::Ratio, 0u8),
+        (GridHeuristic::Product, 1),
+        (GridHeuristic::Detour, 2),
+    ] {
+        assert_eq!(h.to_byte(), byte);
+        assert_eq!(GridHeuristic::from_byte(byte), Some(h));
+        let mut scene = paper_scene();
+        scene.heuristic = h;
+        let b = body(&CommandRef::SceneUpload(&scene));
+        assert_eq!(b[heuristic_at(&scene)], byte, "wire byte of {h:?}");
+        assert_eq!(
+            decode_command(&b, &mut slot),
+            Ok(Command::SceneUpload),
+            "{h:?} decodes"
+        );
+        assert_eq!(slot, scene, "{h:?} round trip");
+    }
+    assert_eq!(GridHeuristic::from_byte(3), None);
+}
+
+#[test]
+fn unknown_heuristic_byte_is_rejected() {
+    let scene = paper_scene();
+    let at = heuristic_at(&scene);
+    for bad in [3u8, 0x7f, 0xff] {
+        let mut b = body(&CommandRef::SceneUpload(&scene));
+        assert_eq!(b[at], 0);
+        b[at] = bad;
+        fix_crc(&mut b);
+        let mut slot = SceneMsg::empty();
+        assert_eq!(
+            decode_command(&b, &mut slot),
+            Err(FrameError::BadPayload),
+            "byte {bad}"
+        );
+        assert_rejected(&wire(&b), FrameError::BadPayload, 1);
+    }
 }
 
 #[test]
