@@ -352,7 +352,11 @@ impl Kernel for Float {
     }
 
     fn global_update(c: &Self::Consts, tau: f32, delta: f32) -> f32 {
-        ((1.0 - c.rho) * tau + c.rho * delta).clamp(c.tau_min, c.tau_max)
+        // `max` then `min`, not `f32::clamp`: clamp panics when `tau_min > tau_max` or either
+        // is NaN; this gives the same value whenever clamp would not panic.
+        ((1.0 - c.rho) * tau + c.rho * delta)
+            .max(c.tau_min)
+            .min(c.tau_max)
     }
 
     fn evaporate(c: &Self::Consts, tau: f32) -> f32 {
