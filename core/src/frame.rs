@@ -91,8 +91,12 @@ impl Frame {
 
     /// Grid coordinates of a dense index.
     pub fn coord(&self, index: u32) -> GridCoord {
+        // Every dimension is at least 1 and their product fits `u32` (`check_total`), so the
+        // `max(1)`s never change a value: they only let the compiler drop the
+        // division-by-zero panic branches (the link-time proof, `scripts/panic-check.sh`).
         let [_, r, q] = self.dims;
-        [index / (r * q), (index / q) % r, index % q]
+        let (r, q) = (r.max(1), q.max(1));
+        [index / r.wrapping_mul(q).max(1), (index / q) % r, index % q]
     }
 }
 
