@@ -39,7 +39,10 @@ fn float_global_update_matches_clamp_on_consistent_bounds() {
     let c = float_consts(0.01, 1.0);
     for (tau, delta) in [(0.5, 0.5), (0.0, 0.0), (1.0, 10.0), (0.02, 0.0), (0.9, 4.0)] {
         let want = ((1.0 - c.rho) * tau + c.rho * delta).clamp(c.tau_min, c.tau_max);
-        assert_eq!(Float::global_update(&c, tau, delta).to_bits(), want.to_bits());
+        assert_eq!(
+            Float::global_update(&c, tau, delta).to_bits(),
+            want.to_bits()
+        );
     }
 }
 
