@@ -214,7 +214,11 @@ fn cross_axis(e0: &Vec3) -> Vec3 {
 }
 
 fn check_total(dims: [u32; 3]) -> Result<(), SceneError> {
-    let total = u64::from(dims[0]) * u64::from(dims[1]) * u64::from(dims[2]);
+    // Each dimension is below 2^30, so the product can pass 2^64: saturate rather than
+    // overflow (a panic in debug builds, a wrapped and possibly accepted total in release).
+    let total = u64::from(dims[0])
+        .saturating_mul(u64::from(dims[1]))
+        .saturating_mul(u64::from(dims[2]));
     if total > u64::from(u32::MAX) {
         return Err(SceneError::GridTooLarge);
     }

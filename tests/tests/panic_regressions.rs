@@ -2,6 +2,8 @@
 //! the fuzz loops (issue 7). Each case once reached a panic branch through the public API.
 
 use spacearm_core::colony::{Fixed, Float, Kernel, Prepared};
+use spacearm_core::reference::PAPER_PARAMS;
+use spacearm_core::scene::{MainAxis, Scene, SceneError};
 
 fn float_consts(tau_min: f32, tau_max: f32) -> Prepared<f32, f32> {
     Prepared {
@@ -62,5 +64,29 @@ fn fixed_global_update_never_panics_on_inconsistent_bounds() {
     };
     for (tau, delta) in [(0, 0), (u16::MAX, u16::MAX), (1, 65_000)] {
         let _ = Fixed::global_update(&c, tau, delta);
+    }
+}
+
+/// `frame::check_total` multiplied three dimensions of up to 2^30 each in `u64`: a spacing
+/// of 1e-6 over the paper box overflowed (a panic in debug builds, a wrapped total in
+/// release). Found by the bad-input catalogue (`tests/bad-input/grid-exceeds-u32.toml`).
+#[test]
+fn grid_point_count_overflowing_u64_is_grid_too_large() {
+    for main_axis in [MainAxis::X, MainAxis::StartGoal] {
+        for h in [1e-6, 3e-7, 1e-8] {
+            let mut p = PAPER_PARAMS;
+            p.main_axis = main_axis;
+            p.spacing = [h; 3];
+            p.bounds_min = [0.0; 3];
+            p.bounds_max = [1000.0; 3];
+            p.start = [0.0, 0.0, 0.0];
+            p.goal = [1000.0, 0.0, 0.0];
+            let r = Scene::<1>::new_checked(p, &[]);
+            assert_eq!(
+                r.err(),
+                Some(SceneError::GridTooLarge),
+                "spacing {h} ({main_axis:?})"
+            );
+        }
     }
 }
