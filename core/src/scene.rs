@@ -360,8 +360,10 @@ fn check_numbers(p: &SceneParams) -> Result<(), SceneError> {
     if p.window.contains(&0) {
         return Err(EmptyWindow);
     }
-    let offsets = (2 * u32::from(p.window[0]) + 1) * (2 * u32::from(p.window[1]) + 1);
-    if offsets > crate::grid::MAX_OFFSETS as u32 {
+    // In u64: (2·65535 + 1)² does not fit u32, and a wrapped product could pass the check
+    // (window [30875, 34776] wraps to 7 offsets).
+    let offsets = (2 * u64::from(p.window[0]) + 1) * (2 * u64::from(p.window[1]) + 1);
+    if offsets > crate::grid::MAX_OFFSETS as u64 {
         return Err(WindowTooLarge);
     }
     if p.clearance < 0.0 {

@@ -90,3 +90,20 @@ fn grid_point_count_overflowing_u64_is_grid_too_large() {
         }
     }
 }
+
+/// The window check computed `(2a + 1)(2b + 1)` in `u32`: `[65535, 65535]` overflowed (a
+/// panic in debug builds), and in release `[30875, 34776]` wrapped to 7 offsets and was
+/// accepted. Found by `fuzz_scene_toml` (debug build) on `window = [65535, 65535]`.
+#[test]
+fn huge_windows_are_too_large_not_overflowing() {
+    for window in [[65535, 65535], [30875, 34776], [24072, 44604], [65535, 1], [28, 0]] {
+        let mut p = PAPER_PARAMS;
+        p.window = window;
+        let want = if window.contains(&0) {
+            SceneError::EmptyWindow
+        } else {
+            SceneError::WindowTooLarge
+        };
+        assert_eq!(Scene::<1>::new_checked(p, &[]).err(), Some(want), "{window:?}");
+    }
+}
