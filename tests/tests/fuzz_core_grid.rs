@@ -125,7 +125,14 @@ fn generate(rng: &mut Rng) -> Case {
     match rng.below(16) {
         0 => std::mem::swap(&mut p.bounds_min, &mut p.bounds_max), // inverted
         1 => p.bounds_max[rng.below(3)] = p.bounds_min[0],
-        2 => p.spacing[rng.below(3)] = *rng.pick(&[0.0, -1.0, 1e-300, 5e-324, 1e300]),
+        2 => {
+            let v = *rng.pick(&[0.0, -1.0, 1e-300, 5e-324, 1e300, 1e-4, 1e-6, 1e-7, 3e-9]);
+            if rng.one_in(2) {
+                p.spacing = [v; 3];
+            } else {
+                p.spacing[rng.below(3)] = v;
+            }
+        }
         3 => p.window = [rng.below(8) as u16, rng.below(8) as u16],
         4 => p.window = [u16::MAX, rng.below(3) as u16],
         5 => p.goal = p.start,
