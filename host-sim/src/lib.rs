@@ -5,6 +5,7 @@
 //! through [`planner`] (grids and runs), [`scene_file`] (TOML scenes) and [`model_file`]
 //! (the robot model), and reports through [`output`]. The JSON printed with `--json` is an
 //! interface (SPEC §7).
+#![forbid(unsafe_code)]
 
 pub mod cli;
 pub mod commands;

@@ -324,7 +324,8 @@ pub fn mutate_text(rng: &mut Rng, text: &mut String) {
         }
         2 => {
             let at = char_boundary(text, rng.below(text.len() + 1));
-            text.insert_str(at, *rng.pick(&NASTY_TOKENS));
+            let tok = NASTY_TOKENS[rng.below(NASTY_TOKENS.len())];
+            text.insert_str(at, tok);
         }
         3 => {
             let lines: Vec<&str> = text.lines().collect();

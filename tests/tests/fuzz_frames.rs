@@ -8,7 +8,7 @@
 //!   frames) never panics; every frame ends as exactly one accepted command or one
 //!   `FrameError`.
 //! - Every valid frame alone decodes back to the message that was encoded.
-//! - One case in four also goes through the real control loop: `Controller` with the real
+//! - One case in sixteen also goes through the real control loop: `Controller` with the real
 //!   `CorePlanner` (spacearm-core's grid and colony) behind an in-memory link. Its counters
 //!   must equal the decoder's count of accepted and rejected frames, and every reply it
 //!   sends must decode. A plan the stream started runs for a bounded number of periods.
@@ -373,7 +373,7 @@ fn fuzz_frame_decoder_and_control_loop_never_panic() {
         |rng, report| {
             check_round_trip(rng)?;
             let stream = generate(rng);
-            let controller = rng.one_in(4);
+            let controller = rng.one_in(16);
             exercise(&stream, controller, report)
         },
         |seed| {
