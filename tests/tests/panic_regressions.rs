@@ -96,7 +96,13 @@ fn grid_point_count_overflowing_u64_is_grid_too_large() {
 /// accepted. Found by `fuzz_scene_toml` (debug build) on `window = [65535, 65535]`.
 #[test]
 fn huge_windows_are_too_large_not_overflowing() {
-    for window in [[65535, 65535], [30875, 34776], [24072, 44604], [65535, 1], [28, 0]] {
+    for window in [
+        [65535, 65535],
+        [30875, 34776],
+        [24072, 44604],
+        [65535, 1],
+        [28, 0],
+    ] {
         let mut p = PAPER_PARAMS;
         p.window = window;
         let want = if window.contains(&0) {
@@ -104,6 +110,10 @@ fn huge_windows_are_too_large_not_overflowing() {
         } else {
             SceneError::WindowTooLarge
         };
-        assert_eq!(Scene::<1>::new_checked(p, &[]).err(), Some(want), "{window:?}");
+        assert_eq!(
+            Scene::<1>::new_checked(p, &[]).err(),
+            Some(want),
+            "{window:?}"
+        );
     }
 }
