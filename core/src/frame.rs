@@ -91,8 +91,12 @@ impl Frame {
 
     /// Grid coordinates of a dense index.
     pub fn coord(&self, index: u32) -> GridCoord {
+        // Every dimension is at least 1 and their product fits `u32` (`check_total`), so the
+        // `max(1)`s never change a value: they only let the compiler drop the
+        // division-by-zero panic branches (the link-time proof, `scripts/panic-check.sh`).
         let [_, r, q] = self.dims;
-        [index / (r * q), (index / q) % r, index % q]
+        let (r, q) = (r.max(1), q.max(1));
+        [index / r.wrapping_mul(q).max(1), (index / q) % r, index % q]
     }
 }
 
@@ -210,7 +214,11 @@ fn cross_axis(e0: &Vec3) -> Vec3 {
 }
 
 fn check_total(dims: [u32; 3]) -> Result<(), SceneError> {
-    let total = u64::from(dims[0]) * u64::from(dims[1]) * u64::from(dims[2]);
+    // Each dimension is below 2^30, so the product can pass 2^64: saturate rather than
+    // overflow (a panic in debug builds, a wrapped and possibly accepted total in release).
+    let total = u64::from(dims[0])
+        .saturating_mul(u64::from(dims[1]))
+        .saturating_mul(u64::from(dims[2]));
     if total > u64::from(u32::MAX) {
         return Err(SceneError::GridTooLarge);
     }
