@@ -24,12 +24,14 @@ fn paper_grid(preset: Preset) -> Box<SmallGrid> {
 fn grid_build(c: &mut Criterion) {
     let scene = paper_scene().expect("paper scene");
     let mut grid = Box::new(SmallGrid::new());
-    c.bench_function("grid_build_paper", |b| {
-        b.iter(|| {
-            grid.build(black_box(&scene), Heuristic::Ratio)
-                .expect("build")
-        })
-    });
+    for (name, h) in [
+        ("grid_build_paper_ratio", Heuristic::Ratio),
+        ("grid_build_paper_detour", Heuristic::Detour),
+    ] {
+        c.bench_function(name, |b| {
+            b.iter(|| grid.build(black_box(&scene), h).expect("build"))
+        });
+    }
 }
 
 fn colonies(c: &mut Criterion) {
