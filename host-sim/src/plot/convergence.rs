@@ -2,7 +2,7 @@
 //! iteration, averaged over runs, with the runs' min–max band, and the optimum as a
 //! horizontal line.
 
-use super::{FONT, Figure, OPTIMAL, err, padded, tick};
+use super::{FONT, Figure, OPTIMAL, err, house_mesh, padded, tick};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -90,14 +90,9 @@ impl Figure for ConvergenceFigure {
             .y_label_area_size(64)
             .build_cartesian_2d(1.0..last, padded(lo, hi, 0.06))
             .map_err(err)?;
-        chart
-            .configure_mesh()
+        house_mesh(&mut chart.configure_mesh(), 13)
             .x_desc("iteration")
             .y_desc("best path length")
-            .light_line_style(BLACK.mix(0.04))
-            .bold_line_style(BLACK.mix(0.1))
-            .label_style((FONT, 13))
-            .axis_desc_style((FONT, 15))
             .x_label_formatter(&tick)
             .y_label_formatter(&tick)
             .draw()

@@ -115,6 +115,23 @@ pub fn png(what: &str, fig: &impl Figure) -> Result<Vec<u8>, CliError> {
     Ok(out)
 }
 
+/// The house grid style: faint minor and light major lines, labels of `size` px and axis
+/// names 2 px larger. One place, so every figure looks alike.
+pub fn house_mesh<'a, 'b, X, Y, DB>(
+    mesh: &'b mut plotters::chart::MeshStyle<'a, 'b, X, Y, DB>,
+    size: u32,
+) -> &'b mut plotters::chart::MeshStyle<'a, 'b, X, Y, DB>
+where
+    X: plotters::coord::ranged1d::Ranged,
+    Y: plotters::coord::ranged1d::Ranged,
+    DB: DrawingBackend,
+{
+    mesh.light_line_style(BLACK.mix(0.04))
+        .bold_line_style(BLACK.mix(0.1))
+        .label_style((FONT, size))
+        .axis_desc_style((FONT, size + 2))
+}
+
 /// A tick label: at most three decimals, without trailing zeros (`2`, `2.5`, `0.125`).
 pub fn tick(v: &f64) -> String {
     let s = format!("{:.3}", v + 0.0); // `+ 0.0`: no "-0"

@@ -2,7 +2,7 @@
 //! planned paths, in an oblique 3D view (left) with top (x–y) and side (x–z) projections
 //! (right), the projections at one common scale.
 
-use super::{FONT, Figure, OBSTACLE, err, padded, tick};
+use super::{FONT, Figure, OBSTACLE, err, house_mesh, padded, tick};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use spacearm_core::geometry::ConvexPolyhedron;
@@ -291,14 +291,9 @@ impl SceneFigure {
             .build_cartesian_2d(widen(ra, pw), widen(rb, ph))
             .map_err(err)?;
         let (na, nb) = (NAMES.get(a).copied(), NAMES.get(b).copied());
-        chart
-            .configure_mesh()
+        house_mesh(&mut chart.configure_mesh(), 12)
             .x_desc(na.unwrap_or("?"))
             .y_desc(nb.unwrap_or("?"))
-            .light_line_style(BLACK.mix(0.04))
-            .bold_line_style(BLACK.mix(0.1))
-            .label_style((FONT, 12))
-            .axis_desc_style((FONT, 14))
             .x_label_formatter(&tick)
             .y_label_formatter(&tick)
             .draw()

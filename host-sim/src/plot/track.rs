@@ -7,7 +7,7 @@
 //! [`BUCKETS`] runs of equal length and each run keeps its smallest and largest value in
 //! time order, so that peaks survive (the error's especially) and the SVG stays small.
 
-use super::{FONT, Figure, err, padded, tick};
+use super::{FONT, Figure, err, house_mesh, padded, tick};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use spacearm_core::kinematics::JointLimit;
@@ -276,14 +276,9 @@ impl TrackFigure {
             .y_label_area_size(64)
             .build_cartesian_2d(x.clone(), y.clone())
             .map_err(err)?;
-        chart
-            .configure_mesh()
+        house_mesh(&mut chart.configure_mesh(), 13)
             .x_desc("time (s)")
             .y_desc("joint angle (deg)")
-            .light_line_style(BLACK.mix(0.04))
-            .bold_line_style(BLACK.mix(0.1))
-            .label_style((FONT, 13))
-            .axis_desc_style((FONT, 15))
             .x_label_formatter(&tick)
             .y_label_formatter(&tick)
             .draw()
@@ -363,14 +358,9 @@ impl TrackFigure {
             .y_label_area_size(64)
             .build_cartesian_2d(x, y.clone().log_scale())
             .map_err(err)?;
-        chart
-            .configure_mesh()
+        house_mesh(&mut chart.configure_mesh(), 13)
             .x_desc("time (s)")
             .y_desc("position error (m, log)")
-            .light_line_style(BLACK.mix(0.04))
-            .bold_line_style(BLACK.mix(0.1))
-            .label_style((FONT, 13))
-            .axis_desc_style((FONT, 15))
             .x_label_formatter(&tick)
             .y_label_formatter(&log_tick)
             .draw()
@@ -415,14 +405,9 @@ impl TrackFigure {
             .y_label_area_size(64)
             .build_cartesian_2d(x, y.clone())
             .map_err(err)?;
-        chart
-            .configure_mesh()
+        house_mesh(&mut chart.configure_mesh(), 13)
             .x_desc("time (s)")
             .y_desc("base attitude (deg)")
-            .light_line_style(BLACK.mix(0.04))
-            .bold_line_style(BLACK.mix(0.1))
-            .label_style((FONT, 13))
-            .axis_desc_style((FONT, 15))
             .x_label_formatter(&tick)
             .y_label_formatter(&tick)
             .draw()
