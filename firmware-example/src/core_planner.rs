@@ -54,6 +54,7 @@ use spacearm_core::grid::{GridError, Heuristic};
 use spacearm_core::reference::{SMALL_ANTS, SMALL_ITERATIONS, SMALL_MOVES, SMALL_POINTS};
 use spacearm_core::reference::{SmallGrid, SmallPath};
 use spacearm_core::scene::{MainAxis as CoreAxis, Scene, SceneError, SceneParams};
+use spacearm_core::smooth::{SmoothConfig, SmoothError, Smoothed, smooth};
 
 use crate::planner::StepPlanner;
 use crate::wire::{
@@ -65,6 +66,19 @@ use crate::wire::{
 /// the colony's slot (see the module docs), which holds 4 with the core's
 /// current hull capacity (16 vertices, 28 faces per obstacle).
 pub const SCENE_OBSTACLES: usize = 4;
+
+/// Waypoint capacity of a smoothed path on the target ([`CorePlanner::smooth_best`]):
+/// room for the longest grid path ([`SMALL_MOVES`] + 1 = 25 points) plus what
+/// densification adds on the paper scene (it stays below 32 there, so the
+/// result is the same as with the host's capacity; `tests/tests/firmware_qemu.rs`
+/// checks it against the core on the host).
+pub const SMOOTH_WAYPOINTS: usize = 32;
+
+/// A smoothed path at the firmware's capacity (about 0.8 KB).
+pub type SmoothedPath = Smoothed<SMOOTH_WAYPOINTS>;
+
+/// Points of the longest grid path the planner produces.
+const PATH_POINTS: usize = SMALL_MOVES + 1;
 
 /// The colony type for a kernel, at the firmware's capacities.
 pub type ColonyOf<K> = Colony<K, SMALL_POINTS, SMALL_MOVES, SMALL_ANTS, SMALL_ITERATIONS>;
@@ -92,6 +106,10 @@ pub enum PlanError {
     Unsupported,
     /// The colony refused to start or to continue.
     Colony(ColonyError),
+    /// [`CorePlanner::smooth_best`] without a finished plan.
+    NoPlan,
+    /// The smoother refused the path (e.g. a scene that is not the loaded one).
+    Smooth(SmoothError),
 }
 
 impl fmt::Display for PlanError {
@@ -108,11 +126,14 @@ impl fmt::Display for PlanError {
             PlanError::Grid => f.write_str("grid build failed"),
             PlanError::Unsupported => f.write_str("algorithm not supported on the target"),
             PlanError::Colony(e) => write!(f, "colony: {e}"),
+            PlanError::NoPlan => f.write_str("no finished plan to smooth"),
+            PlanError::Smooth(e) => write!(f, "smoothing: {e}"),
         }
     }
 }
 
-/// The work slot: the colony, or the scene while the grid is being built.
+/// The work slot: the colony, or the scene while the grid is being built
+/// (and, with the input path, while a plan is smoothed).
 ///
 /// `repr(u8)` with the colony as tag 0: `Work::Colony(Colony::new())` is all
 /// zero bytes, so [`CorePlanner::new`] is too (the static lands in `.bss`)
@@ -123,7 +144,14 @@ impl fmt::Display for PlanError {
 enum Work<K: Kernel> {
     Colony(ColonyOf<K>) = 0,
     Scene(Scene<SCENE_OBSTACLES>) = 1,
+    /// While [`CorePlanner::smooth_best`] runs: the scene and the best
+    /// path's world points (0.6 KB, kept here rather than on the stack; the
+    /// pair is still smaller than the fixed-point colony).
+    Smoothing(Scene<SCENE_OBSTACLES>, PathPoints) = 2,
 }
+
+/// World points of a grid path (at most [`PATH_POINTS`]).
+type PathPoints = Vec<[f64; 3], PATH_POINTS>;
 
 /// Validates a wire scene without keeping it (see `load_scene`) and returns
 /// its core numbers: the numbers, endpoints and frame with no obstacles, the
@@ -228,13 +256,17 @@ impl<K: Kernel> CorePlanner<K> {
         self.work = Self::FRESH;
     }
 
-    /// Puts the trivial scene into the work slot and returns it, to be
-    /// rebuilt in place.
+    /// Puts the trivial scene (with an empty path if `smoothing`) into the
+    /// work slot and returns it, to be rebuilt in place.
     #[inline(never)]
-    fn scene_slot(&mut self) -> Option<&mut Scene<SCENE_OBSTACLES>> {
-        self.work = Work::Scene(Scene::new());
+    fn scene_slot(&mut self, smoothing: bool) -> Option<&mut Scene<SCENE_OBSTACLES>> {
+        self.work = if smoothing {
+            Work::Smoothing(Scene::new(), Vec::new())
+        } else {
+            Work::Scene(Scene::new())
+        };
         match &mut self.work {
-            Work::Scene(s) => Some(s),
+            Work::Scene(s) | Work::Smoothing(s, _) => Some(s),
             Work::Colony(_) => None,
         }
     }
@@ -251,7 +283,7 @@ impl<K: Kernel> CorePlanner<K> {
         // did, the slot holds an idle colony and the planner has no scene.
         self.phase = Phase::NoScene;
         self.heuristic = core_heuristic(msg.heuristic);
-        self.commit_scene(msg, params)
+        self.commit_scene(msg, params, false)
     }
 
     /// Second half of [`StepPlanner::load_scene`]: builds the grid in place
@@ -274,11 +306,17 @@ impl<K: Kernel> CorePlanner<K> {
         Ok(())
     }
 
-    /// Rebuilds the (validated) scene in place in the work slot; on error
-    /// the slot holds an idle colony again. Not inlined: the widened
-    /// vertices (about 0.8 KB) leave the stack before the grid build.
+    /// Rebuilds the (validated) scene in place in the work slot (as
+    /// [`Work::Smoothing`] if `smoothing`); on error the slot holds an idle
+    /// colony again. Not inlined: the widened vertices (about 0.8 KB) leave
+    /// the stack before the grid build.
     #[inline(never)]
-    fn commit_scene(&mut self, msg: &SceneMsg, params: SceneParams) -> Result<(), PlanError> {
+    fn commit_scene(
+        &mut self,
+        msg: &SceneMsg,
+        params: SceneParams,
+        smoothing: bool,
+    ) -> Result<(), PlanError> {
         let mut verts: [Vertices; SCENE_OBSTACLES] = Default::default();
         for (o, v) in msg.obstacles.iter().zip(verts.iter_mut()) {
             *v = widen_vertices(o);
@@ -288,7 +326,7 @@ impl<K: Kernel> CorePlanner<K> {
             *r = v.as_slice();
         }
         let n = msg.obstacles.len().min(SCENE_OBSTACLES);
-        let Some(scene) = self.scene_slot() else {
+        let Some(scene) = self.scene_slot(smoothing) else {
             return Err(PlanError::Grid);
         };
         if let Err(e) = scene.rebuild(params, refs.get(..n).unwrap_or(&[])) {
@@ -309,6 +347,87 @@ impl<K: Kernel> CorePlanner<K> {
         // `Heuristic::Detour` with the core's default sharpness λ, as
         // `host-sim plan` builds it.
         self.grid.build(scene, self.heuristic).map(|_| ())
+    }
+
+    /// Smooths the finished plan's best path off the grid
+    /// (`spacearm_core::smooth::smooth` with [`SmoothConfig::new`], the
+    /// configuration `host-sim plan --smooth` uses) and returns it:
+    /// [`Self::stage_smoothing`] then [`Self::smooth_staged`].
+    ///
+    /// `msg` must be the scene the planner holds (the last one loaded, e.g.
+    /// the controller's [`crate::app::Controller::scene`]): the core scene is
+    /// not kept after the grid build, so it is rebuilt in place in the work
+    /// slot, which the colony occupies until then. This is one long call
+    /// (not a control-loop slice), like `load_scene`.
+    ///
+    /// Smooths the **best path only**; `host-sim plan --smooth` on a colony
+    /// run smooths its best 4 distinct ant paths and keeps the shortest.
+    ///
+    /// State afterwards, on success or error: the grid is kept, the work slot
+    /// holds an idle colony, and the planner is `Loaded` (ready for
+    /// [`StepPlanner::start`]); the plan's result is **gone**
+    /// ([`StepPlanner::best`] and [`StepPlanner::hash`] return `None`), so
+    /// send it first. Without a finished plan it returns
+    /// [`PlanError::NoPlan`] and changes nothing.
+    pub fn smooth_best(&mut self, msg: &SceneMsg) -> Result<SmoothedPath, PlanError> {
+        self.stage_smoothing(msg)?;
+        self.smooth_staged()
+    }
+
+    /// First half of [`Self::smooth_best`]: moves the best path's world
+    /// points and the scene `msg` (rebuilt in place) into the work slot. The
+    /// plan's result is gone from here on and the planner is `Loaded`.
+    /// Split out so that a caller can drop `msg` (about 0.7 KB) from its
+    /// stack before the smoothing, as with [`Self::stage_scene`].
+    #[inline(never)]
+    pub fn stage_smoothing(&mut self, msg: &SceneMsg) -> Result<(), PlanError> {
+        // The grid path (point indices, small), taken before the colony is
+        // overwritten; its world points go into the work slot beside the scene.
+        let path = self.best_path().ok_or(PlanError::NoPlan)?;
+        if msg.obstacles.len() > SCENE_OBSTACLES {
+            return Err(PlanError::TooManyObstacles);
+        }
+        // No `validate` here (its probe scene would be the deepest frame of
+        // the image): the scene was validated when it was loaded, and
+        // `Scene::rebuild` checks it again in place.
+        self.phase = Phase::Loaded;
+        self.commit_scene(msg, scene_params(msg), true)?;
+        let Work::Smoothing(_, points) = &mut self.work else {
+            self.fresh_colony();
+            return Err(PlanError::NoScene);
+        };
+        for &g in path.points() {
+            let w = self.grid.world(g);
+            if points.push([w.x, w.y, w.z]).is_err() {
+                self.fresh_colony();
+                return Err(PlanError::Smooth(SmoothError::TooManyPoints));
+            }
+        }
+        Ok(())
+    }
+
+    /// Second half of [`Self::smooth_best`]: smooths the staged path, then
+    /// puts an idle colony into the work slot (planner `Loaded`).
+    /// [`PlanError::NoPlan`] if nothing is staged.
+    pub fn smooth_staged(&mut self) -> Result<SmoothedPath, PlanError> {
+        if !matches!(self.work, Work::Smoothing(..)) {
+            return Err(PlanError::NoPlan);
+        }
+        let result = self.smooth_in_slot();
+        self.fresh_colony();
+        result
+    }
+
+    /// The smoothing itself, on the scene and path in the work slot. Not
+    /// inlined, so its frame (the smoother's buffers) is not added to
+    /// `commit_scene`'s path.
+    #[inline(never)]
+    fn smooth_in_slot(&self) -> Result<SmoothedPath, PlanError> {
+        let Work::Smoothing(scene, points) = &self.work else {
+            return Err(PlanError::NoScene);
+        };
+        smooth::<SCENE_OBSTACLES, SMOOTH_WAYPOINTS>(scene, points, &SmoothConfig::new())
+            .map_err(PlanError::Smooth)
     }
 
     fn colony(&self) -> Option<&ColonyOf<K>> {
@@ -420,6 +539,10 @@ impl<K: Kernel> StepPlanner for CorePlanner<K> {
             wire::Algorithm::Optimal => return Err(PlanError::Unsupported),
         };
         let config = ColonyConfig::for_algorithm(algorithm, preset);
+        if !matches!(self.work, Work::Colony(_)) {
+            // A smoothing was staged and not run: drop it.
+            self.fresh_colony();
+        }
         let Work::Colony(colony) = &mut self.work else {
             return Err(PlanError::NoScene);
         };
@@ -516,6 +639,68 @@ mod tests {
         // The seed-1 paper-preset hash host-sim prints for scenes/paper.toml.
         assert_eq!(p.hash(), Some(0x4b30_c5ec_5f87_0b0c));
         assert_eq!(p.grid().heuristic(), Heuristic::Ratio);
+    }
+
+    /// `smooth_best` smooths the best path like the core does on the host,
+    /// and leaves the planner loaded, without a plan, ready to start again.
+    #[test]
+    fn smooth_best_matches_the_core_and_leaves_the_planner_loaded() {
+        let mut p = std::boxed::Box::new(CorePlanner::<Fixed>::new());
+        let scene = crate::planner::paper_scene();
+        assert_eq!(p.smooth_best(&scene).err(), Some(PlanError::NoPlan));
+        p.load_scene(&scene).unwrap();
+        assert_eq!(p.smooth_best(&scene).err(), Some(PlanError::NoPlan));
+        let req = PlanRequest {
+            seed: 3,
+            algorithm: wire::Algorithm::Improved,
+            preset: wire::Preset::Paper,
+        };
+        p.start(&req).unwrap();
+        while !p.step().unwrap() {}
+        let hash = p.hash();
+        let grid_length = p.best_length().unwrap();
+        let path: std::vec::Vec<[f64; 3]> = p
+            .best_path()
+            .unwrap()
+            .points()
+            .iter()
+            .map(|&g| {
+                let w = p.grid().world(g);
+                [w.x, w.y, w.z]
+            })
+            .collect();
+
+        let s = p.smooth_best(&scene).unwrap();
+        assert!(s.length() < grid_length);
+        assert_eq!(s.points().first(), path.first());
+        assert_eq!(s.points().last(), path.last());
+        // The core's smoother on the same path and scene, directly.
+        let mut core_scene = std::boxed::Box::new(Scene::<SCENE_OBSTACLES>::new());
+        let verts: std::vec::Vec<Vertices> = scene.obstacles.iter().map(widen_vertices).collect();
+        let refs: std::vec::Vec<&[[f64; 3]]> = verts.iter().map(|v| v.as_slice()).collect();
+        core_scene.rebuild(scene_params(&scene), &refs).unwrap();
+        let direct: SmoothedPath = smooth(&core_scene, &path, &SmoothConfig::new()).unwrap();
+        assert_eq!(s, direct);
+        // host-sim plan --seed 3 --smooth: best of 4 came from rank 0, this path.
+        assert_eq!(std::format!("{:.9}", s.length()), "23.421436188");
+
+        // The plan is gone, the planner is loaded and plans the same again.
+        assert_eq!(p.phase, Phase::Loaded);
+        assert!(matches!(p.work, Work::Colony(_)));
+        assert_eq!(p.hash(), None);
+        assert_eq!(p.step(), Err(PlanError::NotRunning));
+        assert_eq!(p.smooth_best(&scene).err(), Some(PlanError::NoPlan));
+        p.start(&req).unwrap();
+        while !p.step().unwrap() {}
+        assert_eq!(p.hash(), hash);
+
+        // A staged smoothing that is not run is dropped by the next start.
+        p.stage_smoothing(&scene).unwrap();
+        assert_eq!(p.hash(), None);
+        p.start(&req).unwrap();
+        while !p.step().unwrap() {}
+        assert_eq!(p.hash(), hash);
+        assert_eq!(p.smooth_staged().err(), Some(PlanError::NoPlan));
     }
 
     #[test]

@@ -27,13 +27,14 @@ mod target {
     use cortex_m_semihosting::{debug, hprintln};
     use embedded_hal::digital::{ErrorType, OutputPin};
     use firmware_example::app::{AppBuffers, AppError, Controller};
-    use firmware_example::core_planner::{PlanError, preset_heuristic};
+    use firmware_example::core_planner::{PlanError, SmoothedPath, preset_heuristic};
     use firmware_example::decimal::Decimal9;
     use firmware_example::link::MemLink;
     use firmware_example::planner::{StepPlanner, paper_scene};
     use firmware_example::wire::{
         Algorithm, CommandRef, EncodeError, EncodeScratch, FrameReceiver, GridHeuristic, MAX_WIRE,
-        PlanRequest, PlanState, Preset, Reply, RxEvent, WaypointsMsg, decode_reply, encode_command,
+        PlanRequest, PlanState, Preset, Reply, RxEvent, SceneMsg, WaypointsMsg, decode_reply,
+        encode_command,
     };
     use static_cell::ConstStaticCell;
 
@@ -295,6 +296,7 @@ mod target {
         StepLimit,
         Nondeterministic,
         Budget(&'static str, usize, usize),
+        SmoothLonger(u64),
     }
 
     impl fmt::Display for FwError {
@@ -318,6 +320,9 @@ mod target {
                 FwError::StepLimit => write!(f, "measured run exceeded {MAX_STEPS} slices"),
                 FwError::Nondeterministic => {
                     f.write_str("measured run differs from the control-loop run")
+                }
+                FwError::SmoothLonger(s) => {
+                    write!(f, "seed {s}: smoothed path longer than the grid path")
                 }
                 FwError::Budget(what, got, max) => {
                     write!(f, "{what} = {got} bytes exceeds budget {max}")
@@ -510,6 +515,12 @@ mod target {
                 if seed == SEEDS[0] {
                     ground.first[pi] = Some((w.hash, length));
                 }
+                // The result has gone out: smooth it on the target (this
+                // drops the plan; the planner is left loaded for the next
+                // start).
+                let (planner, scene) = ctl.planner_and_scene();
+                let scene = scene.ok_or(FwError::SceneRejected)?;
+                smooth_and_report(planner, Some(scene), &scene_name, seed, preset, length)?;
             }
         }
         let stats = *ctl.stats();
@@ -565,6 +576,8 @@ mod target {
                 if seed == SEEDS[0] {
                     first[pi] = Some((hash, length));
                 }
+                stage_paper_smoothing(planner).map_err(FwError::Planner)?;
+                smooth_and_report(planner, None, "paper", seed, preset, length)?;
             }
         }
         measured_run(planner, first)
@@ -585,6 +598,51 @@ mod target {
         }
         stage(planner, heuristic)?;
         planner.build_staged()
+    }
+
+    /// Stages the smoothing of the finished plan on the paper scene (the f32
+    /// image has no controller holding the scene message): not inlined, so
+    /// the message is on the stack only while the scene is rebuilt.
+    #[cfg(feature = "f32-reference")]
+    #[inline(never)]
+    fn stage_paper_smoothing(planner: &mut Planner) -> Result<(), PlanError> {
+        planner.stage_smoothing(&paper_scene())
+    }
+
+    /// Smooths the finished plan on `msg` (the scene it was planned on; with
+    /// `None`, what `stage_smoothing` staged), prints the `SMOOTH` line and
+    /// fails if the smoothed path is longer than `grid_length` (the smoother
+    /// never returns a longer path). Leaves the planner loaded, without a
+    /// plan. Not inlined: the smoothed path (about 0.8 KB) is on the stack
+    /// only during this call, not in `main`'s frame.
+    #[inline(never)]
+    fn smooth_and_report(
+        planner: &mut Planner,
+        msg: Option<&SceneMsg>,
+        scene: &str,
+        seed: u64,
+        preset: Preset,
+        grid_length: f64,
+    ) -> Result<(), FwError> {
+        let s: SmoothedPath = match msg {
+            Some(m) => planner.smooth_best(m),
+            None => planner.smooth_staged(),
+        }
+        .map_err(FwError::Planner)?;
+        hprintln!(
+            "SMOOTH scene={} seed={} preset={} kernel={} length={} waypoints={} grid_length={}",
+            scene,
+            seed,
+            preset_name(preset),
+            KERNEL_NAME,
+            Decimal9(s.length()),
+            s.points().len(),
+            Decimal9(grid_length)
+        );
+        if s.length() > grid_length || s.points().len() < 2 {
+            return Err(FwError::SmoothLonger(seed));
+        }
+        Ok(())
     }
 
     /// Fails unless the planner's grid was built with `heuristic`.
