@@ -8,6 +8,7 @@ use spacearm_core::geometry::{ConvexPolyhedron, vec3};
 use spacearm_core::grid::Heuristic;
 use spacearm_core::reference::SmallGrid;
 use spacearm_tests::bridge;
+use spacearm_tests::fuzz::Rng;
 use spacearm_tests::{Axis, Checker, Hull, P3, PathFault, RawScene, Verdict, paper_raw};
 
 /// One paper frustum, a start one plane before its base corner, and a window wide enough to
@@ -117,29 +118,20 @@ fn corner_cut_with_and_without_clearance() {
     assert_ne!(grid.mask(s) & (1 << o), 0, "clear without inflation");
 }
 
-/// A small deterministic generator (splitmix64) so the sample is the same on every run.
-struct Mix(u64);
-impl Mix {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn point(&mut self, lo: f64, hi: f64) -> P3 {
-        [0, 1, 2].map(|_| lo + (hi - lo) * self.next())
-    }
+/// A random point in the cube `[lo, hi)³` (the fuzz harness's splitmix64, so the sample is the
+/// same on every run).
+fn point(rng: &mut Rng, lo: f64, hi: f64) -> P3 {
+    [0, 1, 2].map(|_| rng.range(lo, hi))
 }
 
 #[test]
 fn core_and_checker_agree_on_random_points_and_segments() {
-    let mut rng = Mix(2016);
+    let mut rng = Rng::new(2016);
     let mut shapes: Vec<Vec<P3>> = paper_raw().obstacles;
     // Random tetrahedra and random 6-point hulls (some points interior).
     for _ in 0..6 {
-        shapes.push((0..4).map(|_| rng.point(0.0, 4.0)).collect());
-        shapes.push((0..6).map(|_| rng.point(0.0, 4.0)).collect());
+        shapes.push((0..4).map(|_| point(&mut rng, 0.0, 4.0)).collect());
+        shapes.push((0..6).map(|_| point(&mut rng, 0.0, 4.0)).collect());
     }
     let (mut compared, mut hits) = (0, 0);
     for verts in &shapes {
@@ -154,7 +146,7 @@ fn core_and_checker_agree_on_random_points_and_segments() {
                 (b.min.min() - 1.0, b.max.max() + 1.0)
             };
             for _ in 0..400 {
-                let (a, b) = (rng.point(lo, hi), rng.point(lo, hi));
+                let (a, b) = (point(&mut rng, lo, hi), point(&mut rng, lo, hi));
                 match mine.point(a, 1e-9) {
                     Verdict::Hit => assert!(core.contains(&vec3(a)), "{a:?} in {verts:?}"),
                     Verdict::Clear => assert!(!core.contains(&vec3(a)), "{a:?} in {verts:?}"),
@@ -183,9 +175,9 @@ fn core_and_checker_agree_on_random_points_and_segments() {
 
 #[test]
 fn hull_face_counts_match_the_core() {
-    let mut rng = Mix(7);
+    let mut rng = Rng::new(7);
     for _ in 0..50 {
-        let verts: Vec<P3> = (0..8).map(|_| rng.point(-2.0, 2.0)).collect();
+        let verts: Vec<P3> = (0..8).map(|_| point(&mut rng, -2.0, 2.0)).collect();
         let core = ConvexPolyhedron::from_vertices(&verts).unwrap();
         let mine = Hull::new(&verts, 0.0).unwrap();
         assert_eq!(core.faces().len(), mine.faces.len(), "{verts:?}");

@@ -8,23 +8,13 @@
 use spacearm_core::optimum::{GridOptimum, OptimumError};
 use spacearm_core::reference::{SMALL_LIVE, SmallGrid, SmallPath};
 use spacearm_tests::bridge::{self, BuildError, world_points};
+use spacearm_tests::fuzz::Rng;
 use spacearm_tests::{Axis, Checker, P3, RawScene, brute_force};
 
-struct Mix(u64);
-impl Mix {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    fn int(&mut self, n: u32) -> f64 {
-        (self.next() * f64::from(n)).floor()
-    }
+/// A whole number in `0..n`, as a coordinate (the fuzz harness's splitmix64, so every run
+/// draws the same scenes).
+fn int(rng: &mut Rng, n: u32) -> f64 {
+    rng.range(0.0, f64::from(n)).floor()
 }
 
 fn solve(grid: &SmallGrid) -> Result<SmallPath, OptimumError> {
@@ -33,13 +23,13 @@ fn solve(grid: &SmallGrid) -> Result<SmallPath, OptimumError> {
 }
 
 /// 5 planes × 4 × 4, window 1, one obstacle: a box or a tetrahedron somewhere in the middle.
-fn tiny(rng: &mut Mix) -> RawScene {
+fn tiny(rng: &mut Rng) -> RawScene {
     let c = [
         rng.range(1.0, 3.0),
         rng.range(0.5, 2.5),
         rng.range(0.5, 2.5),
     ];
-    let obstacle: Vec<P3> = if rng.next() < 0.5 {
+    let obstacle: Vec<P3> = if rng.range(0.0, 1.0) < 0.5 {
         let h = [
             rng.range(0.2, 1.0),
             rng.range(0.2, 1.5),
@@ -70,8 +60,8 @@ fn tiny(rng: &mut Mix) -> RawScene {
         spacing: [1.0, 1.0, 1.0],
         window: [1, 1],
         clearance: rng.range(0.0, 0.3),
-        start: [0.0, rng.int(4), rng.int(4)],
-        goal: [4.0, rng.int(4), rng.int(4)],
+        start: [0.0, int(rng, 4), int(rng, 4)],
+        goal: [4.0, int(rng, 4), int(rng, 4)],
         obstacles: vec![obstacle],
     }
 }
@@ -116,7 +106,7 @@ fn dp_equals_brute_force(raw: &RawScene) -> Option<bool> {
 
 #[test]
 fn dp_equals_brute_force_on_tiny_x_scenes() {
-    let mut rng = Mix(5);
+    let mut rng = Rng::new(5);
     let (mut reachable, mut unreachable) = (0, 0);
     let mut n = 0;
     while n < 40 {
@@ -134,7 +124,7 @@ fn dp_equals_brute_force_on_tiny_x_scenes() {
 
 #[test]
 fn dp_equals_brute_force_on_tiny_start_goal_scenes() {
-    let mut rng = Mix(77);
+    let mut rng = Rng::new(77);
     let mut n = 0;
     while n < 20 {
         let mut raw = tiny(&mut rng);
@@ -158,7 +148,7 @@ fn dp_equals_brute_force_on_tiny_start_goal_scenes() {
 
 #[test]
 fn a_wall_makes_every_path_invalid() {
-    let mut raw = tiny(&mut Mix(1));
+    let mut raw = tiny(&mut Rng::new(1));
     raw.obstacles = vec![
         (0..8)
             .map(|m| {
