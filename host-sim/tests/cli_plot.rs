@@ -3,23 +3,11 @@
 //! write the Table-5 table, and every subcommand shares `--help` examples, `--json` and
 //! `--quiet` (issue 6).
 
+mod common;
+
+use common::{count, paper, run};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_host-sim"))
-}
-
-fn paper() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenes/paper.toml")
-        .display()
-        .to_string()
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("run host-sim")
-}
+use std::process::Output;
 
 fn ok(out: &Output) {
     assert!(
@@ -40,14 +28,6 @@ const CLASSIC: &str = "#D62728";
 const OPTIMAL: &str = "#2CA02C";
 const SMOOTHED: &str = "#9467BD";
 const OBSTACLE: &str = "#505050";
-
-/// Number of `<tag ...>` elements whose attributes contain `attr`.
-fn count(svg: &str, tag: &str, attr: &str) -> usize {
-    svg.split(&format!("<{tag} "))
-        .skip(1)
-        .filter(|rest| rest.split('>').next().is_some_and(|a| a.contains(attr)))
-        .count()
-}
 
 /// Checks the PNG signature and IHDR, returns (width, height).
 fn png_size(path: &Path) -> (u32, u32) {

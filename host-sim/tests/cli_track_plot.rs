@@ -2,22 +2,11 @@
 //! and base attitude over time (issue 6) as a valid PNG and an SVG with the expected
 //! elements, deterministically; `--format` picks the files and needs `--plot`.
 
+mod common;
+
+use common::{count, paper, run};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn paper() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenes/paper.toml")
-        .display()
-        .to_string()
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_host-sim"))
-        .args(args)
-        .output()
-        .expect("run host-sim")
-}
+use std::process::Output;
 
 fn ok(out: &Output) -> serde_json::Value {
     assert!(
@@ -45,14 +34,6 @@ const JOINTS: [&str; 7] = [
 const ERROR: &str = "#17BECF";
 const ATTITUDE: &str = "#1E1E1E";
 const LIMIT: &str = "#7F7F7F";
-
-/// Number of `<tag ...>` elements whose attributes contain `attr`.
-fn count(svg: &str, tag: &str, attr: &str) -> usize {
-    svg.split(&format!("<{tag} "))
-        .skip(1)
-        .filter(|rest| rest.split('>').next().is_some_and(|a| a.contains(attr)))
-        .count()
-}
 
 /// Longest `points` list (as number of points) among the `<polyline>`s with `attr`.
 fn longest(svg: &str, attr: &str) -> usize {
