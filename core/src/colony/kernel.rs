@@ -1,7 +1,8 @@
 //! The colony's arithmetic: one trait, two kernels.
 //!
-//! [`Fixed`] is the flight kernel: pheromone in Q16 (`u16`, 65535 = τmax), weights in
-//! `u64`, lengths in fixed point ([`crate::grid::LENGTH_FRAC_BITS`]). Its hot loop is
+//! [`Fixed`] is the flight kernel: pheromone in Q16 (`u16`, 65535 = τmax), a candidate's
+//! weight in `u32` (one register on a 32-bit core), roulette sums and lengths in `u64`
+//! (lengths in fixed point [`crate::grid::LENGTH_FRAC_BITS`]). Its hot loop is
 //! integer multiplies, adds and shifts: bit-exact and fast on an FPU-less Cortex-M3.
 //! [`Float`] is the same algorithm in `f32`, the reference it is measured against. Both
 //! read the same integer η and distance tables from the grid, so they differ only in the
@@ -38,8 +39,10 @@ pub struct Prepared<T, L> {
 pub trait Kernel {
     /// Pheromone of one point.
     type Tau: Copy + PartialEq + core::fmt::Debug;
-    /// Weight of one candidate (τ·η products and their running sums).
+    /// Weight of one candidate of the improved rule (what the greedy argmax compares).
     type Weight: Copy + PartialOrd + core::fmt::Debug;
+    /// Running sum of a roulette wheel, and a classic candidate's weight.
+    type Sum: Copy + PartialOrd + core::fmt::Debug;
     /// Path length accumulator.
     type Length: Copy + PartialOrd + core::fmt::Debug;
     /// Per-run constants.
@@ -52,6 +55,8 @@ pub trait Kernel {
     const LEN_ZERO: Self::Length;
     /// The zero weight.
     const WEIGHT_ZERO: Self::Weight;
+    /// The empty sum.
+    const SUM_ZERO: Self::Sum;
     /// Constants before any run.
     const CONSTS_ZERO: Self::Consts;
 
@@ -59,18 +64,24 @@ pub trait Kernel {
     fn prepare(cfg: &ColonyConfig, lower_bound: f64, offsets: &Offsets) -> Self::Consts;
     /// τ0.
     fn tau0(c: &Self::Consts) -> Self::Tau;
-    /// Improved weight τ·η·f (α = β = 1), `eta` and `factor` in Q16.
+    /// Improved weight τ·η·f (α = β = 1), `eta` and `factor` in Q16 ([`Fixed`]:
+    /// τ·⌊η·f/2^16⌋, so that it fits 32 bits).
     fn weight(tau: Self::Tau, eta: u16, factor: u16) -> Self::Weight;
     /// Detour weight τ·2^(−x/64) ([`crate::grid::Heuristic::Detour`]); `x` already holds
-    /// the factor β of a β ≠ 1 configuration. Never 0 in [`Fixed`] (at least 1, as the Q16
-    /// tables' floor), so that every feasible candidate stays drawable.
+    /// the factor β of a β ≠ 1 configuration. The greedy argmax compares it as it is; a
+    /// roulette draws on [`Kernel::drawable`] of it.
     fn detour_weight(tau: Self::Tau, x: u32) -> Self::Weight;
+    /// A detour weight as a roulette slice: never 0 in [`Fixed`] (at least 1, as the Q16
+    /// tables' floor), so that every feasible candidate stays drawable.
+    fn drawable(w: Self::Weight) -> Self::Sum;
     /// Classic weight τ·(η·f)^β.
-    fn classic_weight(c: &Self::Consts, tau: Self::Tau, eta: u16, factor: u16) -> Self::Weight;
+    fn classic_weight(c: &Self::Consts, tau: Self::Tau, eta: u16, factor: u16) -> Self::Sum;
+    /// A weight as a summand.
+    fn widen(w: Self::Weight) -> Self::Sum;
     /// Running sum of weights.
-    fn add(a: Self::Weight, b: Self::Weight) -> Self::Weight;
+    fn add(a: Self::Sum, b: Self::Sum) -> Self::Sum;
     /// A uniform draw in `[0, sum)`.
-    fn draw<R: Rng>(sum: Self::Weight, rng: &mut R) -> Self::Weight;
+    fn draw<R: Rng>(sum: Self::Sum, rng: &mut R) -> Self::Sum;
     /// Length of offset `o`.
     fn move_len(offsets: &Offsets, o: usize) -> Self::Length;
     /// Length sum.
@@ -97,6 +108,11 @@ pub enum Float {}
 
 const ONE_Q16: u32 = 1 << 16;
 
+/// Largest detour code a weight is computed for: 32 halvings less one unit. Beyond it the
+/// [`Fixed`] weight is its floor of 1 anyway (τ < 2^16, so τ·2^(−32) < 1), so the colony
+/// clamps codes here and the kernel's shift stays below 32.
+pub const DETOUR_X_MAX: u32 = 32 * 64 - 1;
+
 /// `2^(−k/64)` in Q16 for k = 0..63 (`round(65536·2^(−k/64))`): the fractional part of a
 /// log-domain weight code.
 const EXP2_FRAC_Q16: [u32; 64] = [
@@ -122,13 +138,15 @@ fn classic_cap(cfg: &ColonyConfig, lower_bound: f64) -> f64 {
 
 impl Kernel for Fixed {
     type Tau = u16;
-    type Weight = u64;
+    type Weight = u32;
+    type Sum = u64;
     type Length = u64;
     type Consts = Prepared<u16, u64>;
     const NAME: &'static str = "fixed";
     const TAU_ZERO: u16 = 0;
     const LEN_ZERO: u64 = 0;
-    const WEIGHT_ZERO: u64 = 0;
+    const WEIGHT_ZERO: u32 = 0;
+    const SUM_ZERO: u64 = 0;
     const CONSTS_ZERO: Self::Consts = Prepared {
         tau0: 0,
         tau_min: 0,
@@ -174,17 +192,23 @@ impl Kernel for Fixed {
     }
 
     #[inline(always)]
-    fn weight(tau: u16, eta: u16, factor: u16) -> u64 {
-        u64::from(u32::from(tau) * u32::from(eta)) * u64::from(factor)
+    fn weight(tau: u16, eta: u16, factor: u16) -> u32 {
+        // τ times the heuristic S/(D·Q) in Q16, η·f/2^16: two 32-bit multiplies and a shift,
+        // and the argmax then compares single registers.
+        u32::from(tau) * ((u32::from(eta) * u32::from(factor)) >> 16)
     }
 
     #[inline(always)]
-    fn detour_weight(tau: u16, x: u32) -> u64 {
+    fn detour_weight(tau: u16, x: u32) -> u32 {
         let frac = EXP2_FRAC_Q16.get((x & 63) as usize).copied().unwrap_or(0);
-        // τ·frac < 2^32, so 32-bit arithmetic is exact; shifts of 32 or more give 0.
+        // τ·frac < 2^32, so 32-bit arithmetic is exact. The colony passes x <= DETOUR_X_MAX,
+        // which makes the `min` free; it keeps the shift below 32 for any caller.
         let p = u32::from(tau) * frac;
-        let shift = x >> 6;
-        let w = if shift < 32 { p >> shift } else { 0 };
+        p >> (x.min(DETOUR_X_MAX) >> 6)
+    }
+
+    #[inline(always)]
+    fn drawable(w: u32) -> u64 {
         u64::from(w.max(1))
     }
 
@@ -200,8 +224,13 @@ impl Kernel for Fixed {
     }
 
     #[inline(always)]
+    fn widen(w: u32) -> u64 {
+        u64::from(w)
+    }
+
+    #[inline(always)]
     fn add(a: u64, b: u64) -> u64 {
-        // Every weight is below 2^48 and a decision has at most 56, so the sum cannot wrap.
+        // Every summand is below 2^48 and a decision has at most 56, so the sum cannot wrap.
         a.wrapping_add(b)
     }
 
@@ -250,12 +279,14 @@ impl Kernel for Fixed {
 impl Kernel for Float {
     type Tau = f32;
     type Weight = f32;
+    type Sum = f32;
     type Length = f32;
     type Consts = Prepared<f32, f32>;
     const NAME: &'static str = "f32";
     const TAU_ZERO: f32 = 0.0;
     const LEN_ZERO: f32 = 0.0;
     const WEIGHT_ZERO: f32 = 0.0;
+    const SUM_ZERO: f32 = 0.0;
     const CONSTS_ZERO: Self::Consts = Prepared {
         tau0: 0.0,
         tau_min: 0.0,
@@ -308,7 +339,15 @@ impl Kernel for Float {
     fn detour_weight(tau: f32, x: u32) -> f32 {
         // The same Q16 fractions as the fixed kernel, so both weigh alike (exact in f32).
         let frac = EXP2_FRAC_Q16.get((x & 63) as usize).copied().unwrap_or(0) as f32;
-        libm::scalbnf(tau * frac * (1.0 / 65536.0), -((x >> 6).min(255) as i32))
+        libm::scalbnf(
+            tau * frac * (1.0 / 65536.0),
+            -((x.min(DETOUR_X_MAX) >> 6) as i32),
+        )
+    }
+
+    #[inline(always)]
+    fn drawable(w: f32) -> f32 {
+        w
     }
 
     #[inline(always)]
@@ -319,6 +358,11 @@ impl Kernel for Float {
             p *= e;
         }
         tau * p
+    }
+
+    #[inline(always)]
+    fn widen(w: f32) -> f32 {
+        w
     }
 
     #[inline(always)]

@@ -82,7 +82,16 @@ fn detour_weights_follow_the_heuristic() {
     ];
     assert_eq!(fixed[0] / 2, fixed[1]);
     assert_eq!(fixed[0] >> 10, fixed[2]);
-    assert_eq!(Fixed::detour_weight(65, 60_000), 1, "the floor");
+    assert_eq!(
+        Fixed::detour_weight(65, 60_000),
+        0,
+        "beyond the largest code"
+    );
+    assert_eq!(
+        Fixed::drawable(Fixed::detour_weight(65, 60_000)),
+        1,
+        "the floor"
+    );
     let float = Float::detour_weight(1.0, 384 + 32);
     assert!((float - libm::exp2f(-6.5)).abs() < 1e-6);
 }

@@ -5,15 +5,16 @@
 //! pick one (greedy argmax with probability q0, else roulette wheel), add the offset's
 //! length, apply the local update. No floating point in the [`super::Fixed`] kernel, no
 //! square roots or divisions in either. Every loop is bounded: moves by the plane count,
-//! candidates by the mask's popcount (at most [`MAX_OFFSETS`]).
+//! candidates by the mask's popcount (at most [`MAX_OFFSETS`](crate::grid::MAX_OFFSETS)).
 //!
 //! On a [`Heuristic::Detour`] grid the candidate's weight is τ·2^(−x/64), where
 //! `x = (d(o) + c(t) − c(here)) mod 2^16 + DETOUR_BIAS` from the log-domain codes of the
 //! offset and of the target and current points: the same τ·η, divided by a factor that is
 //! common to all candidates of the decision (so eqs. 9–10 pick exactly as with τ·η).
 
+use super::kernel::DETOUR_X_MAX;
 use super::{Algorithm, Colony, ColonyError, Kernel};
-use crate::grid::{DETOUR_CODE_PER_HALVING, Grid, Heuristic, MAX_OFFSETS};
+use crate::grid::{DETOUR_CODE_PER_HALVING, Grid, Heuristic, SLOTS};
 use rand_core::Rng;
 
 impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
@@ -25,8 +26,10 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         grid: &Grid<P, L, W>,
         rng: &mut R,
     ) -> Result<(), ColonyError> {
+        // Cleared once per iteration, not per decision: a roulette only reads what it wrote.
+        let mut wheel = Wheel::<K>::new();
         for a in 0..usize::from(self.config.ants).min(A) {
-            self.walk(grid, rng, a)?;
+            self.walk(grid, rng, a, &mut wheel)?;
             self.offer_best(grid, a);
         }
         Ok(())
@@ -37,21 +40,20 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         grid: &Grid<P, L, W>,
         rng: &mut R,
         a: usize,
+        wheel: &mut Wheel<K>,
     ) -> Result<(), ColonyError> {
         let improved = self.config.algorithm == Algorithm::Improved;
         let mut at = grid.start();
         let mut len = K::LEN_ZERO;
-        // Cleared once per ant, not per decision: a roulette only reads what it wrote.
-        let mut wheel = Wheel::<K>::new();
         for m in 0..self.moves {
             let mask = grid.mask(at);
             if mask == 0 {
                 return Err(ColonyError::Stuck);
             }
             let o = if improved {
-                self.choose_improved(grid, rng, at, mask, &mut wheel)
+                self.choose_improved(grid, rng, at, mask, wheel)
             } else {
-                self.choose_classic(grid, rng, at, mask, &mut wheel)
+                self.choose_classic(grid, rng, at, mask, wheel)
             };
             if let Some(slot) = self.paths.get_mut(a).and_then(|p| p.get_mut(m)) {
                 *slot = o as u8;
@@ -70,41 +72,19 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         Ok(())
     }
 
-    #[inline]
-    fn tau_at(&self, g: u32) -> K::Tau {
-        self.tau.get(g as usize).copied().unwrap_or(K::TAU_ZERO)
-    }
-
-    /// The log-domain weight code of moving from `at` by `o` to `t` on a
-    /// [`Heuristic::Detour`] grid, times β.
-    #[inline]
-    fn detour_x<const L: usize, const W: usize>(
-        &self,
-        grid: &Grid<P, L, W>,
-        here: u16,
-        t: u32,
-        o: usize,
-    ) -> u32 {
-        let rel = grid
-            .offsets()
-            .detour(o)
-            .wrapping_add(grid.eta(t))
-            .wrapping_sub(here) as i16;
-        // Not negative on a consistent bound (see DETOUR_BIAS); clamped if it were.
-        let x = (i32::from(rel) + DETOUR_BIAS).max(0) as u32;
-        if self.consts_beta_one {
-            x
-        } else {
-            x.wrapping_mul(u32::from(self.config.beta))
-        }
-    }
-
-    #[inline]
-    fn factor<const L: usize, const W: usize>(&self, grid: &Grid<P, L, W>, o: usize) -> u16 {
-        if self.literal {
-            grid.offsets().len_ratio(o)
-        } else {
-            grid.offsets().inv_len(o)
+    /// The tables one decision reads, taken out of the grid and the colony once so that
+    /// the candidate loop keeps their addresses in registers.
+    #[inline(always)]
+    fn tables<'a, const L: usize, const W: usize>(
+        &'a self,
+        grid: &'a Grid<P, L, W>,
+        at: u32,
+    ) -> Tables<'a, K> {
+        let from = at as usize;
+        Tables {
+            tau: self.tau.get(from..).unwrap_or(&[]),
+            eta: grid.eta_table().get(from..).unwrap_or(&[]),
+            delta: grid.offsets().delta_table(),
         }
     }
 
@@ -119,35 +99,31 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         wheel: &mut Wheel<K>,
     ) -> usize {
         let greedy = u64::from(rng.next_u32()) < self.q0_threshold;
+        let tables = self.tables(grid, at);
         if self.heuristic == Heuristic::Detour {
-            let here = grid.eta(at);
-            let weigh = |o: usize| {
-                let t = grid.target(at, o);
-                K::detour_weight(self.tau_at(t), self.detour_x(grid, here, t, o))
+            let detour = Detour::new(grid, at, self.config.beta);
+            let weigh = move |o: usize| {
+                let (tau, eta) = tables.target(o);
+                K::detour_weight(tau, detour.x(eta, o))
             };
             return if greedy {
                 argmax::<K>(mask, weigh)
             } else {
-                roulette::<K, R>(mask, rng, wheel, weigh)
+                roulette::<K, R>(mask, rng, wheel, move |o| K::drawable(weigh(o)))
             };
         }
-        let weigh = |o: usize| {
-            let t = grid.target(at, o);
-            if self.consts_beta_one {
-                K::weight(self.tau_at(t), grid.eta(t), self.factor(grid, o))
-            } else {
-                K::classic_weight(
-                    &self.consts,
-                    self.tau_at(t),
-                    grid.eta(t),
-                    self.factor(grid, o),
-                )
-            }
+        if !self.consts_beta_one {
+            return roulette_or_argmax_classic(self, grid, rng, at, mask, wheel, greedy);
+        }
+        let factor = grid.offsets().factor_table(self.literal);
+        let weigh = move |o: usize| {
+            let (tau, eta) = tables.target(o);
+            K::weight(tau, eta, factor.get(o & 63).copied().unwrap_or(0))
         };
         if greedy {
             argmax::<K>(mask, weigh)
         } else {
-            roulette::<K, R>(mask, rng, wheel, weigh)
+            roulette::<K, R>(mask, rng, wheel, move |o| K::widen(weigh(o)))
         }
     }
 
@@ -160,22 +136,125 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         mask: u64,
         wheel: &mut Wheel<K>,
     ) -> usize {
+        let tables = self.tables(grid, at);
         if self.heuristic == Heuristic::Detour {
-            let here = grid.eta(at);
-            return roulette::<K, R>(mask, rng, wheel, |o| {
-                let t = grid.target(at, o);
-                K::detour_weight(self.tau_at(t), self.detour_x(grid, here, t, o))
+            let detour = Detour::new(grid, at, self.config.beta);
+            return roulette::<K, R>(mask, rng, wheel, move |o| {
+                let (tau, eta) = tables.target(o);
+                K::drawable(K::detour_weight(tau, detour.x(eta, o)))
             });
         }
-        roulette::<K, R>(mask, rng, wheel, |o| {
-            let t = grid.target(at, o);
+        let factor = grid.offsets().factor_table(self.literal);
+        roulette::<K, R>(mask, rng, wheel, move |o| {
+            let (tau, eta) = tables.target(o);
             K::classic_weight(
                 &self.consts,
-                self.tau_at(t),
-                grid.eta(t),
-                self.factor(grid, o),
+                tau,
+                eta,
+                factor.get(o & 63).copied().unwrap_or(0),
             )
         })
+    }
+}
+
+/// An improved decision with β ≠ 1 on a ratio or product grid: the classic weight
+/// τ·(η·f)^β, greedy or by roulette. Rare and slower; kept out of the common loop.
+fn roulette_or_argmax_classic<
+    K: Kernel,
+    R: Rng,
+    const P: usize,
+    const N: usize,
+    const A: usize,
+    const I: usize,
+    const L: usize,
+    const W: usize,
+>(
+    colony: &Colony<K, P, N, A, I>,
+    grid: &Grid<P, L, W>,
+    rng: &mut R,
+    at: u32,
+    mask: u64,
+    wheel: &mut Wheel<K>,
+    greedy: bool,
+) -> usize {
+    let tables = colony.tables(grid, at);
+    let factor = grid.offsets().factor_table(colony.literal);
+    let weigh = move |o: usize| {
+        let (tau, eta) = tables.target(o);
+        K::classic_weight(
+            &colony.consts,
+            tau,
+            eta,
+            factor.get(o & 63).copied().unwrap_or(0),
+        )
+    };
+    if greedy {
+        argmax_by::<K::Sum>(mask, K::SUM_ZERO, weigh)
+    } else {
+        roulette::<K, R>(mask, rng, wheel, weigh)
+    }
+}
+
+/// The tables of one decision from point `at`: τ and η from `at` on, so that a target's
+/// index is the offset's delta itself (positive for every set mask bit: a move goes to the
+/// next plane).
+#[derive(Clone, Copy)]
+struct Tables<'a, K: Kernel> {
+    tau: &'a [K::Tau],
+    eta: &'a [u16],
+    delta: &'a [i32; SLOTS],
+}
+
+impl<K: Kernel> Tables<'_, K> {
+    /// τ and η of the target of offset `o`; τ = 0 and η = 0 off the grid (never for a set
+    /// mask bit of a built grid).
+    #[inline(always)]
+    fn target(&self, o: usize) -> (K::Tau, u16) {
+        let t = self.delta.get(o & (SLOTS - 1)).copied().unwrap_or(-1) as usize;
+        match (self.tau.get(t), self.eta.get(t)) {
+            (Some(tau), Some(eta)) => (*tau, *eta),
+            _ => (K::TAU_ZERO, 0),
+        }
+    }
+}
+
+/// The log-domain weight code of a move on a [`Heuristic::Detour`] grid, times β:
+/// `x = (d(o) + c(t) − c(here) + DETOUR_BIAS) mod 2^16` as a signed difference, clamped to
+/// `[0, DETOUR_X_MAX]`.
+#[derive(Clone, Copy)]
+struct Detour<'a> {
+    codes: &'a [u16; SLOTS],
+    /// `c(here) − DETOUR_BIAS`, so that each candidate costs one subtraction.
+    base: u16,
+    beta: u32,
+}
+
+impl<'a> Detour<'a> {
+    #[inline(always)]
+    fn new<const P: usize, const L: usize, const W: usize>(
+        grid: &'a Grid<P, L, W>,
+        at: u32,
+        beta: u8,
+    ) -> Self {
+        Detour {
+            codes: grid.offsets().detour_table(),
+            base: grid.eta(at).wrapping_sub(DETOUR_BIAS),
+            beta: u32::from(beta),
+        }
+    }
+
+    #[inline(always)]
+    fn x(&self, eta: u16, o: usize) -> u32 {
+        let d = self.codes.get(o & (SLOTS - 1)).copied().unwrap_or(0);
+        let rel = d.wrapping_add(eta).wrapping_sub(self.base) as i16;
+        // Not negative on a consistent bound (see DETOUR_BIAS); clamped if it were. One
+        // `usat` on a Cortex-M.
+        let x = i32::from(rel).clamp(0, DETOUR_X_MAX as i32) as u32;
+        if self.beta == 1 {
+            x
+        } else {
+            x.saturating_mul(self.beta).min(DETOUR_X_MAX)
+        }
     }
 }
 
@@ -184,7 +263,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 /// at least 0 (the lower bound is consistent) and the second at least `ln S(here) >=
 /// −ln(MAX_OFFSETS)` ≈ −5.8 halvings, plus at most 3 units of rounding. The bias, 6 halvings,
 /// only scales all weights of a decision alike (by 2^(−6), far above the weight floor).
-const DETOUR_BIAS: i32 = 6 * DETOUR_CODE_PER_HALVING as i32;
+const DETOUR_BIAS: u16 = 6 * DETOUR_CODE_PER_HALVING as u16;
 
 /// Calls `f` for every set bit of `mask`, lowest first. Two 32-bit halves: the 64-bit
 /// bit tricks cost twice as much on a 32-bit core. At most 64 calls.
@@ -203,10 +282,17 @@ fn for_each_bit(mask: u64, mut f: impl FnMut(usize)) {
 }
 
 /// The set offset with the largest weight; ties go to the lowest offset.
-#[inline]
+#[inline(always)]
 fn argmax<K: Kernel>(mask: u64, weigh: impl Fn(usize) -> K::Weight) -> usize {
+    argmax_by::<K::Weight>(mask, K::WEIGHT_ZERO, weigh)
+}
+
+/// [`argmax`] over any ordered weight, starting from `zero`. Not inlined: a loop of its own
+/// gets registers of its own (inlined into the walk, its table addresses spilled).
+#[inline(never)]
+fn argmax_by<Wt: PartialOrd + Copy>(mask: u64, zero: Wt, weigh: impl Fn(usize) -> Wt) -> usize {
     let mut best_o = mask.trailing_zeros() as usize;
-    let mut best_w = K::WEIGHT_ZERO;
+    let mut best_w = zero;
     for_each_bit(mask, |o| {
         let w = weigh(o);
         if w > best_w {
@@ -219,32 +305,36 @@ fn argmax<K: Kernel>(mask: u64, weigh: impl Fn(usize) -> K::Weight) -> usize {
 
 /// Roulette wheel: candidate `c` is drawn with probability weight(c) / Σ weights. A
 /// zero-weight candidate is never drawn; if every weight is zero, the lowest offset.
-#[inline]
+#[inline(never)]
 fn roulette<K: Kernel, R: Rng>(
     mask: u64,
     rng: &mut R,
     wheel: &mut Wheel<K>,
-    weigh: impl Fn(usize) -> K::Weight,
+    weigh: impl Fn(usize) -> K::Sum,
 ) -> usize {
     let Wheel { offs, cum } = wheel;
     let mut n = 0usize;
-    let mut sum = K::WEIGHT_ZERO;
+    let mut sum = K::SUM_ZERO;
     for_each_bit(mask, |o| {
         sum = K::add(sum, weigh(o));
-        if let (Some(slot), Some(c)) = (offs.get_mut(n), cum.get_mut(n)) {
+        // A u64 mask has at most 64 bits, so `n & 63` never wraps onto a written slot; the
+        // mask only spares the bounds check.
+        if let (Some(slot), Some(c)) = (offs.get_mut(n & (SLOTS - 1)), cum.get_mut(n & (SLOTS - 1)))
+        {
             *slot = o as u8;
             *c = sum;
-            n += 1;
         }
+        n += 1;
     });
     let first = mask.trailing_zeros() as usize;
-    if sum.partial_cmp(&K::WEIGHT_ZERO) != Some(core::cmp::Ordering::Greater) {
+    if sum.partial_cmp(&K::SUM_ZERO) != Some(core::cmp::Ordering::Greater) {
         return first;
     }
     let r = K::draw(sum, rng);
-    let pick = cum.iter().take(n).position(|c| *c > r);
-    match pick {
-        Some(i) => offs.get(i).map_or(first, |o| usize::from(*o)),
+    // The first running sum above r: a binary search, as the sums never decrease.
+    let drawn = cum.get(..n).map_or(n, |c| c.partition_point(|c| *c <= r));
+    match offs.get(drawn).filter(|_| drawn < n) {
+        Some(o) => usize::from(*o),
         // Only reachable through f32 rounding (r == sum): take the last positive weight.
         None => last_positive::<K>(offs, cum, n).unwrap_or(first),
     }
@@ -252,25 +342,21 @@ fn roulette<K: Kernel, R: Rng>(
 
 /// The roulette wheel's candidates and running sums, reused across one ant's decisions.
 struct Wheel<K: Kernel> {
-    offs: [u8; MAX_OFFSETS],
-    cum: [K::Weight; MAX_OFFSETS],
+    offs: [u8; SLOTS],
+    cum: [K::Sum; SLOTS],
 }
 
 impl<K: Kernel> Wheel<K> {
     fn new() -> Self {
         Wheel {
-            offs: [0; MAX_OFFSETS],
-            cum: [K::WEIGHT_ZERO; MAX_OFFSETS],
+            offs: [0; SLOTS],
+            cum: [K::SUM_ZERO; SLOTS],
         }
     }
 }
 
-fn last_positive<K: Kernel>(
-    offs: &[u8; MAX_OFFSETS],
-    cum: &[K::Weight; MAX_OFFSETS],
-    n: usize,
-) -> Option<usize> {
-    let mut prev = K::WEIGHT_ZERO;
+fn last_positive<K: Kernel>(offs: &[u8; SLOTS], cum: &[K::Sum; SLOTS], n: usize) -> Option<usize> {
+    let mut prev = K::SUM_ZERO;
     let mut found = None;
     for (o, c) in offs.iter().zip(cum.iter()).take(n) {
         if *c > prev {

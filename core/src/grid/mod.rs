@@ -24,6 +24,7 @@ mod offsets;
 
 pub(crate) use offsets::quantize_ratio;
 
+pub(crate) use offsets::SLOTS;
 pub use offsets::{DETOUR_CODE_PER_HALVING, LENGTH_FRAC_BITS, MAX_OFFSETS, Offsets, detour_code};
 
 use crate::frame::{Frame, GridCoord};
@@ -247,6 +248,12 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
     #[inline]
     pub fn eta(&self, g: u32) -> u16 {
         self.eta.get(g as usize).copied().unwrap_or(0)
+    }
+
+    /// The whole η table, indexed by dense point (see [`Grid::eta`]).
+    #[inline]
+    pub(crate) fn eta_table(&self) -> &[u16; P] {
+        &self.eta
     }
 
     /// Feasible moves from live point `g`: bit `o` set when offset `o` is valid and lands on

@@ -13,7 +13,7 @@ pub const MAX_OFFSETS: usize = 56;
 
 /// Table slots per offset table: 64, so that an offset taken from a mask bit (`o & 63`) is
 /// provably in bounds and the hot loop carries no bounds checks.
-const SLOTS: usize = 64;
+pub(crate) const SLOTS: usize = 64;
 
 /// Fractional bits of fixed-point lengths: a length `L` is stored as `L / d_max · 2^32`.
 pub const LENGTH_FRAC_BITS: u32 = 32;
@@ -172,6 +172,30 @@ impl Offsets {
     #[inline]
     pub fn detour(&self, o: usize) -> u16 {
         self.detour.get(o & (SLOTS - 1)).copied().unwrap_or(0)
+    }
+
+    /// The whole [`Offsets::delta`] table: the colony's candidate loop indexes it with a
+    /// mask bit (`o & 63`), so it needs no per-call accessor.
+    #[inline]
+    pub(crate) fn delta_table(&self) -> &[i32; SLOTS] {
+        &self.delta
+    }
+
+    /// The distance factor table of a heuristic: [`Offsets::len_ratio`] for the literal
+    /// product, [`Offsets::inv_len`] otherwise.
+    #[inline]
+    pub(crate) fn factor_table(&self, literal: bool) -> &[u16; SLOTS] {
+        if literal {
+            &self.len_ratio
+        } else {
+            &self.inv_len
+        }
+    }
+
+    /// The whole [`Offsets::detour`] table.
+    #[inline]
+    pub(crate) fn detour_table(&self) -> &[u16; SLOTS] {
+        &self.detour
     }
 
     /// Converts a fixed-point length back to world units.
