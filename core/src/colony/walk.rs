@@ -269,15 +269,19 @@ const DETOUR_BIAS: u16 = 6 * DETOUR_CODE_PER_HALVING as u16;
 /// bit tricks cost twice as much on a 32-bit core. At most 64 calls.
 #[inline(always)]
 fn for_each_bit(mask: u64, mut f: impl FnMut(usize)) {
-    let mut lo = mask as u32;
-    while lo != 0 {
-        f(lo.trailing_zeros() as usize);
-        lo &= lo - 1;
-    }
-    let mut hi = (mask >> 32) as u32;
-    while hi != 0 {
-        f(32 + hi.trailing_zeros() as usize);
-        hi &= hi - 1;
+    // One loop body for both halves: the high half waits in `next` (not a register the
+    // loop needs) and `base` moves to 32 once.
+    let mut bits = mask as u32;
+    let mut next = (mask >> 32) as u32;
+    let mut base = 0usize;
+    for _ in 0..2 {
+        while bits != 0 {
+            f(base + bits.trailing_zeros() as usize);
+            bits &= bits - 1;
+        }
+        bits = next;
+        next = 0;
+        base = 32;
     }
 }
 
