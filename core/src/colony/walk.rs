@@ -14,7 +14,7 @@
 
 use super::kernel::DETOUR_X_MAX;
 use super::{Algorithm, Colony, ColonyError, Kernel};
-use crate::grid::{DETOUR_CODE_PER_HALVING, Grid, Heuristic, SLOTS};
+use crate::grid::{DETOUR_CODE_PER_HALVING, Grid, Heuristic, SLOTS, WINDOW_SPAN};
 use rand_core::Rng;
 
 impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
@@ -88,6 +88,24 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         }
     }
 
+    /// The decision's [`Window`], when the grid's window is narrow enough and the slice
+    /// from `at` fits the tables (all but the last plane or so).
+    #[inline(always)]
+    fn window<'a, const L: usize, const W: usize>(
+        &'a self,
+        grid: &'a Grid<P, L, W>,
+        at: u32,
+    ) -> Option<Window<'a, K>> {
+        let (d0, rel) = grid.offsets().window()?;
+        let from = usize::try_from(i64::from(at) + i64::from(d0)).ok()?;
+        let to = from.checked_add(WINDOW_SPAN)?;
+        Some(Window {
+            tau: self.tau.get(from..to)?.try_into().ok()?,
+            eta: grid.eta_table().get(from..to)?.try_into().ok()?,
+            rel,
+        })
+    }
+
     /// Eq. (10): with probability q0 the largest τ·η (ties to the lowest offset), else the
     /// roulette wheel of eq. (9).
     fn choose_improved<R: Rng, const L: usize, const W: usize>(
@@ -99,7 +117,28 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         wheel: &mut Wheel<K>,
     ) -> usize {
         let greedy = u64::from(rng.next_u32()) < self.q0_threshold;
-        let tables = self.tables(grid, at);
+        if !self.consts_beta_one && self.heuristic != Heuristic::Detour {
+            return roulette_or_argmax_classic(self, grid, rng, at, mask, wheel, greedy);
+        }
+        match self.window(grid, at) {
+            Some(w) => self.improved_on(grid, rng, at, mask, wheel, greedy, w),
+            None => self.improved_on(grid, rng, at, mask, wheel, greedy, self.tables(grid, at)),
+        }
+    }
+
+    /// [`Colony::choose_improved`] through the targets `tables` gives.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn improved_on<R: Rng, T: Targets<K>, const L: usize, const W: usize>(
+        &self,
+        grid: &Grid<P, L, W>,
+        rng: &mut R,
+        at: u32,
+        mask: u64,
+        wheel: &mut Wheel<K>,
+        greedy: bool,
+        tables: T,
+    ) -> usize {
         if self.heuristic == Heuristic::Detour {
             let detour = Detour::new(grid, at, self.config.beta);
             let weigh = move |o: usize| {
@@ -111,9 +150,6 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             } else {
                 roulette::<K, R>(mask, rng, wheel, move |o| K::drawable(weigh(o)))
             };
-        }
-        if !self.consts_beta_one {
-            return roulette_or_argmax_classic(self, grid, rng, at, mask, wheel, greedy);
         }
         let factor = grid.offsets().factor_table(self.literal);
         let weigh = move |o: usize| {
@@ -198,14 +234,53 @@ fn roulette_or_argmax_classic<
 /// The tables of one decision from point `at`: τ and η from `at` on, so that a target's
 /// index is the offset's delta itself (positive for every set mask bit: a move goes to the
 /// next plane).
-#[derive(Clone, Copy)]
 struct Tables<'a, K: Kernel> {
     tau: &'a [K::Tau],
     eta: &'a [u16],
     delta: &'a [i32; SLOTS],
 }
 
-impl<K: Kernel> Tables<'_, K> {
+// Manual, not derived: a derive would ask `K: Copy`, and only the references are copied.
+impl<K: Kernel> Clone for Window<'_, K> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<K: Kernel> Copy for Window<'_, K> {}
+impl<K: Kernel> Clone for Tables<'_, K> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<K: Kernel> Copy for Tables<'_, K> {}
+
+/// Where a decision reads its candidates' τ and η.
+trait Targets<K: Kernel>: Copy {
+    /// τ and η of the target of offset `o`.
+    fn target(&self, o: usize) -> (K::Tau, u16);
+}
+
+/// The fast [`Targets`]: one slice of [`WINDOW_SPAN`] points of τ and of η, from the
+/// decision's first window point, indexed by a byte ([`crate::grid::Offsets::window`]), so
+/// no candidate needs a bounds check.
+struct Window<'a, K: Kernel> {
+    tau: &'a [K::Tau; WINDOW_SPAN],
+    eta: &'a [u16; WINDOW_SPAN],
+    rel: &'a [u8; SLOTS],
+}
+
+impl<K: Kernel> Targets<K> for Window<'_, K> {
+    #[inline(always)]
+    fn target(&self, o: usize) -> (K::Tau, u16) {
+        let r = usize::from(self.rel.get(o & (SLOTS - 1)).copied().unwrap_or(0));
+        match (self.tau.get(r), self.eta.get(r)) {
+            (Some(tau), Some(eta)) => (*tau, *eta),
+            _ => (K::TAU_ZERO, 0),
+        }
+    }
+}
+
+impl<K: Kernel> Targets<K> for Tables<'_, K> {
     /// τ and η of the target of offset `o`; τ = 0 and η = 0 off the grid (never for a set
     /// mask bit of a built grid).
     #[inline(always)]

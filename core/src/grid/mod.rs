@@ -24,8 +24,8 @@ mod offsets;
 
 pub(crate) use offsets::quantize_ratio;
 
-pub(crate) use offsets::SLOTS;
 pub use offsets::{DETOUR_CODE_PER_HALVING, LENGTH_FRAC_BITS, MAX_OFFSETS, Offsets, detour_code};
+pub(crate) use offsets::{SLOTS, WINDOW_SPAN};
 
 use crate::frame::{Frame, GridCoord};
 use crate::geometry::Vec3;

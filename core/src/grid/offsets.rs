@@ -31,8 +31,13 @@ pub struct Offsets {
     inv_len: [u16; SLOTS],
     len_ratio: [u16; SLOTS],
     detour: [u16; SLOTS],
+    rel: [u8; SLOTS],
+    rel_ok: bool,
     d_max: f64,
 }
+
+/// Points a decision's window slice spans: see [`Offsets::window`].
+pub(crate) const WINDOW_SPAN: usize = 256;
 
 impl Offsets {
     /// All-zero tables (no offsets): the state before a grid is built.
@@ -48,6 +53,8 @@ impl Offsets {
             inv_len: [0; SLOTS],
             len_ratio: [0; SLOTS],
             detour: [0; SLOTS],
+            rel: [0; SLOTS],
+            rel_ok: false,
             // Zero, so that an unbuilt grid is all-zero bytes (it lands in .bss, not flash).
             d_max: 0.0,
         }
@@ -91,6 +98,7 @@ impl Offsets {
             }
         }
         t.count = n as u8;
+        t.set_rel();
         if n > 0 {
             t.d_max = t.exact.iter().take(n).fold(0.0, |m, d| m.max(*d));
         }
@@ -101,6 +109,29 @@ impl Offsets {
             set(&mut t.inv_len, o, quantize_ratio(d_min / d));
             set(&mut t.len_ratio, o, quantize_ratio(d / t.d_max));
         }
+    }
+
+    /// Fills [`Offsets::window`]'s table: each offset's delta less the first one's, when
+    /// all of them fit a byte (a window spanning fewer than [`WINDOW_SPAN`] points).
+    fn set_rel(&mut self) {
+        let d0 = self.delta(0);
+        let mut ok = self.count > 0 && d0 >= 0;
+        for o in 0..self.count() {
+            match u8::try_from(self.delta(o) - d0) {
+                Ok(r) => set(&mut self.rel, o, r),
+                Err(_) => ok = false,
+            }
+        }
+        self.rel_ok = ok;
+    }
+
+    /// For windows spanning fewer than [`WINDOW_SPAN`] points (the paper scene's: 133):
+    /// the first offset's delta and every offset's distance from it, so that a decision
+    /// can take one fixed-size slice of the point tables and index it by a byte, with no
+    /// bounds check per candidate. `None` for wider windows.
+    #[inline]
+    pub(crate) fn window(&self) -> Option<(i32, &[u8; SLOTS])> {
+        self.rel_ok.then_some((self.delta(0), &self.rel))
     }
 
     /// Number of offsets in the window.
