@@ -391,17 +391,15 @@ fn roulette<K: Kernel, R: Rng>(
     wheel: &mut Wheel<K>,
     weigh: impl Fn(usize) -> K::Sum,
 ) -> usize {
-    let Wheel { offs, cum } = wheel;
+    let Wheel { slots } = wheel;
     let mut n = 0usize;
     let mut sum = K::SUM_ZERO;
     for_each_bit(mask, |o| {
         sum = K::add(sum, weigh(o));
         // A u64 mask has at most 64 bits, so `n & 63` never wraps onto a written slot; the
         // mask only spares the bounds check.
-        if let (Some(slot), Some(c)) = (offs.get_mut(n & (SLOTS - 1)), cum.get_mut(n & (SLOTS - 1)))
-        {
-            *slot = o as u8;
-            *c = sum;
+        if let Some(slot) = slots.get_mut(n & (SLOTS - 1)) {
+            *slot = K::slot(sum, o);
         }
         n += 1;
     });
@@ -411,37 +409,38 @@ fn roulette<K: Kernel, R: Rng>(
     }
     let r = K::draw(sum, rng);
     // The first running sum above r: a binary search, as the sums never decrease.
-    let drawn = cum.get(..n).map_or(n, |c| c.partition_point(|c| *c <= r));
-    match offs.get(drawn).filter(|_| drawn < n) {
-        Some(o) => usize::from(*o),
+    let drawn = slots
+        .get(..n)
+        .map_or(n, |c| c.partition_point(|c| K::slot_sum(*c) <= r));
+    match slots.get(drawn).filter(|_| drawn < n) {
+        Some(s) => K::slot_offset(*s),
         // Only reachable through f32 rounding (r == sum): take the last positive weight.
-        None => last_positive::<K>(offs, cum, n).unwrap_or(first),
+        None => last_positive::<K>(slots, n).unwrap_or(first),
     }
 }
 
 /// The roulette wheel's candidates and running sums, reused across one ant's decisions.
 struct Wheel<K: Kernel> {
-    offs: [u8; SLOTS],
-    cum: [K::Sum; SLOTS],
+    slots: [K::Slot; SLOTS],
 }
 
 impl<K: Kernel> Wheel<K> {
     fn new() -> Self {
         Wheel {
-            offs: [0; SLOTS],
-            cum: [K::SUM_ZERO; SLOTS],
+            slots: [K::SLOT_ZERO; SLOTS],
         }
     }
 }
 
-fn last_positive<K: Kernel>(offs: &[u8; SLOTS], cum: &[K::Sum; SLOTS], n: usize) -> Option<usize> {
+fn last_positive<K: Kernel>(slots: &[K::Slot; SLOTS], n: usize) -> Option<usize> {
     let mut prev = K::SUM_ZERO;
     let mut found = None;
-    for (o, c) in offs.iter().zip(cum.iter()).take(n) {
-        if *c > prev {
-            found = Some(usize::from(*o));
+    for s in slots.iter().take(n) {
+        let c = K::slot_sum(*s);
+        if c > prev {
+            found = Some(K::slot_offset(*s));
         }
-        prev = *c;
+        prev = c;
     }
     found
 }
