@@ -23,7 +23,7 @@
 //!
 //! Beside the planner, [`kinematics`] models the free-floating S-R-S arm: forward
 //! kinematics, the fixed-base Jacobian, the momentum matrices and the Generalized Jacobian
-//! J* of the paper's eq. (1), generic over `f32`/`f64`. [`reference`] holds the paper scene
+//! J* of the paper's eq. (1), generic over `f32`/`f64`. [`mod@reference`] holds the paper scene
 //! and the capacity presets. [`tracking`] follows a planned path with that arm: damped
 //! least squares on J*, joint limits, and the reacting free-floating base integrated.
 //!
