@@ -345,9 +345,10 @@ where
     fn handle(&mut self, cmd: Command) -> Result<(), CommandError> {
         match cmd {
             Command::SceneUpload => {
-                self.planner
-                    .load_scene(&self.bufs.staging)
-                    .map_err(|_| CommandError::PlannerRefused)?;
+                if self.planner.load_scene(&self.bufs.staging).is_err() {
+                    self.recover_scene();
+                    return Err(CommandError::PlannerRefused);
+                }
                 core::mem::swap(&mut self.bufs.scene, &mut self.bufs.staging);
                 self.bufs.has_scene = true;
                 self.state = PlanState::SceneLoaded;
@@ -381,6 +382,7 @@ where
                             scene.obstacles.pop();
                         }
                     }
+                    self.recover_scene();
                     return Err(CommandError::PlannerRefused);
                 }
                 self.last_length = None;
@@ -411,6 +413,38 @@ where
                 Ok(())
             }
             Command::StatusRequest => Ok(()),
+        }
+    }
+
+    /// After the planner refused a scene: if the refusal cost it the scene it
+    /// held (the one exception of [`StepPlanner`]'s contract: a scene that only
+    /// its grid build can refuse), loads the stored scene again and restarts a
+    /// running plan with the same request, so that the refused command changes
+    /// nothing but time (the planner is deterministic: the restarted plan ends
+    /// with the same result). A finished plan's result is gone with the grid:
+    /// the state falls back to `SceneLoaded`.
+    #[inline(never)]
+    fn recover_scene(&mut self) {
+        if self.planner.has_scene() || !self.bufs.has_scene {
+            return;
+        }
+        if self.planner.load_scene(&self.bufs.scene).is_err() {
+            // It loaded before; if it no longer does, say so rather than pretend.
+            self.bufs.has_scene = false;
+            self.state = PlanState::Idle;
+            self.request = None;
+            return;
+        }
+        match (self.state, self.request) {
+            (PlanState::Planning, Some(req)) => {
+                if self.planner.start(&req).is_err() {
+                    self.state = PlanState::Failed;
+                } else {
+                    self.steps = 0;
+                }
+            }
+            (PlanState::Done | PlanState::Failed, _) => self.state = PlanState::SceneLoaded,
+            _ => {}
         }
     }
 

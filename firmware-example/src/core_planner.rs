@@ -598,6 +598,10 @@ impl<K: Kernel> StepPlanner for CorePlanner<K> {
         Some(path.length() as f32)
     }
 
+    fn has_scene(&self) -> bool {
+        self.phase != Phase::NoScene
+    }
+
     fn hash(&self) -> Option<u64> {
         Some(self.best_path()?.hash(&self.grid))
     }

@@ -16,7 +16,12 @@ use crate::wire::{GridHeuristic, MAX_WAYPOINTS, MainAxis, ObstacleMsg, PlanReque
 ///
 /// Contract every implementation must keep, because the application layer
 /// relies on it to guarantee that bad input never corrupts planning:
-/// a method that returns `Err` leaves the planner exactly as it was.
+/// a method that returns `Err` leaves the planner exactly as it was, with one
+/// exception: a `load_scene` that passes every check of the scene and then
+/// fails in a way only building it can find (a grid with more live points than
+/// the planner holds) may leave no scene loaded, because the build reuses the
+/// old grid's memory. [`StepPlanner::has_scene`] tells; the application layer
+/// then loads its previous scene again.
 pub trait StepPlanner {
     /// Why a call was refused. Small and `Copy` so it can be stored and reported.
     type Error: fmt::Debug + fmt::Display + Copy;
@@ -30,6 +35,8 @@ pub trait StepPlanner {
     fn best(&self, out: &mut Vec<[f32; 3], MAX_WAYPOINTS>) -> Option<f32>;
     /// Stable digest of the finished plan (SPEC section 5), if finished.
     fn hash(&self) -> Option<u64>;
+    /// Whether a scene is loaded (plans can start).
+    fn has_scene(&self) -> bool;
 }
 
 /// Why the [`DummyPlanner`] refused a call.
@@ -181,6 +188,10 @@ impl StepPlanner for DummyPlanner {
         // Same capacity, cannot fail.
         let _ = out.extend_from_slice(&self.path);
         Some(self.length)
+    }
+
+    fn has_scene(&self) -> bool {
+        self.loaded
     }
 
     fn hash(&self) -> Option<u64> {

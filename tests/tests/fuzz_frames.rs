@@ -22,10 +22,10 @@ use embedded_hal::digital::{ErrorType, OutputPin};
 use firmware_example::app::{AppBuffers, Controller};
 use firmware_example::core_planner::CorePlanner;
 use firmware_example::link::MemLink;
-use firmware_example::planner::paper_scene;
+use firmware_example::planner::{StepPlanner, paper_scene};
 use firmware_example::wire::{
     Algorithm, Command, CommandRef, EncodeScratch, FRAME_CRC, FrameError, FrameReceiver, MAX_WIRE,
-    MainAxis, ObstacleMsg, PlanRequest, Preset, Reply, RxEvent, SceneMsg, WaypointsMsg,
+    MainAxis, ObstacleMsg, PlanRequest, PlanState, Preset, Reply, RxEvent, SceneMsg, WaypointsMsg,
     decode_command, decode_reply, encode_command,
 };
 use spacearm_tests::fuzz::{self, Budget, Report, Rng};
@@ -395,4 +395,89 @@ fn corpus_frames_replay_cleanly() {
         exercise(&bytes, true, &mut Report::default())
             .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
     }
+}
+
+/// Encodes one command as a wire frame.
+fn frame_of(cmd: &CommandRef<'_>) -> Vec<u8> {
+    let mut scratch = EncodeScratch::new();
+    let mut out = vec![0u8; MAX_WIRE + 1];
+    let n = encode_command(cmd, &mut scratch, &mut out).expect("valid commands encode");
+    out.truncate(n);
+    out
+}
+
+/// Feeds `frames` to the controller, one period per chunk the link takes, then runs
+/// `extra` more periods (or until the plan ends, when `extra` is `None`).
+fn feed(
+    ctl: &mut Controller<'_, CorePlanner, Pin, NoDelay, Link>,
+    frames: &[u8],
+    extra: Option<usize>,
+) {
+    let mut rest = frames;
+    while !rest.is_empty() || ctl.link_mut().rx_pending() > 0 {
+        let n = ctl.link_mut().inject(rest);
+        rest = &rest[n..];
+        ctl.run_period().expect("period");
+        while ctl.link_mut().take().is_some() {}
+    }
+    let periods = extra.unwrap_or(1_000);
+    for _ in 0..periods {
+        if extra.is_none() && ctl.state() != PlanState::Planning {
+            break;
+        }
+        ctl.run_period().expect("period");
+        while ctl.link_mut().take().is_some() {}
+    }
+}
+
+/// A scene that passes every check and that only the grid build can refuse (the paper
+/// scene without obstacles has more live points than `SmallGrid` holds) costs the planner
+/// its grid, whose memory the build reuses. The controller loads its stored scene again
+/// and restarts the running plan with the same request: the plan ends with the result of
+/// an undisturbed one, and the refusal is counted. (Before, the plan ended as `Failed`,
+/// error 0x20: `tests/fuzz-corpus/frames/refused-update-while-planning.hex`.)
+#[test]
+fn a_scene_only_the_grid_build_refuses_keeps_the_running_plan() {
+    let scene = paper_scene();
+    let mut empty = paper_scene();
+    empty.obstacles.clear();
+    let start = PlanRequest {
+        seed: 1,
+        algorithm: Algorithm::Improved,
+        preset: Preset::Paper,
+    };
+    let mut setup = frame_of(&CommandRef::SceneUpload(&scene));
+    setup.extend(frame_of(&CommandRef::StartPlan(start)));
+
+    let mut planner: Box<CorePlanner> = Box::new(CorePlanner::new());
+    let mut bufs = Box::new(AppBuffers::new());
+    let mut ctl = Controller::new(&mut *planner, &mut bufs, Pin, NoDelay, Link::new(), 1000);
+    feed(&mut ctl, &setup, None);
+    assert_eq!(ctl.state(), PlanState::Done);
+    let undisturbed = ctl.planner().hash().expect("finished plan");
+
+    let mut planner: Box<CorePlanner> = Box::new(CorePlanner::new());
+    let mut bufs = Box::new(AppBuffers::new());
+    let mut ctl = Controller::new(&mut *planner, &mut bufs, Pin, NoDelay, Link::new(), 1000);
+    feed(&mut ctl, &setup, Some(10));
+    assert_eq!(ctl.state(), PlanState::Planning, "10 of 100 iterations in");
+    feed(
+        &mut ctl,
+        &frame_of(&CommandRef::SceneUpload(&empty)),
+        Some(0),
+    );
+    assert_eq!(ctl.stats().commands_rejected, 1, "the upload is refused");
+    assert!(
+        ctl.planner().has_scene(),
+        "the stored scene is loaded again"
+    );
+    assert_eq!(ctl.state(), PlanState::Planning, "the plan goes on");
+    assert_eq!(ctl.scene(), Some(&scene), "the stored scene is the old one");
+    feed(&mut ctl, &[], None);
+    assert_eq!(ctl.state(), PlanState::Done);
+    assert_eq!(
+        ctl.planner().hash(),
+        Some(undisturbed),
+        "same result as undisturbed"
+    );
 }
