@@ -148,11 +148,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         tables: T,
     ) -> usize {
         if self.heuristic == Heuristic::Detour {
-            let detour = Detour::new(grid, at, self.config.beta);
-            let weigh = move |o: usize| {
-                let (tau, eta) = tables.target(o);
-                K::detour_weight(tau, detour.x(eta, o))
-            };
+            let weigh = self.detour_weigher(grid, at, tables);
             return if greedy {
                 argmax::<K>(mask, weigh)
             } else {
@@ -182,22 +178,41 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     ) -> usize {
         let tables = self.tables(grid, at);
         if self.heuristic == Heuristic::Detour {
-            let detour = Detour::new(grid, at, self.config.beta);
-            return roulette::<K, R>(mask, rng, wheel, move |o| {
-                let (tau, eta) = tables.target(o);
-                K::drawable(K::detour_weight(tau, detour.x(eta, o)))
-            });
+            let weigh = self.detour_weigher(grid, at, tables);
+            return roulette::<K, R>(mask, rng, wheel, move |o| K::drawable(weigh(o)));
         }
-        let factor = grid.offsets().factor_table(self.literal);
-        roulette::<K, R>(mask, rng, wheel, move |o| {
+        roulette::<K, R>(mask, rng, wheel, self.classic_weigher(grid, tables))
+    }
+
+    /// The detour weight of each offset of the decision at `at` (what the argmax compares;
+    /// a roulette draws on its [`Kernel::drawable`]).
+    #[inline(always)]
+    fn detour_weigher<'a, T: Targets<K> + 'a, const L: usize, const W: usize>(
+        &self,
+        grid: &'a Grid<P, L, W>,
+        at: u32,
+        tables: T,
+    ) -> impl Fn(usize) -> K::Weight + Copy + 'a {
+        let detour = Detour::new(grid, at, self.config.beta);
+        move |o: usize| {
             let (tau, eta) = tables.target(o);
-            K::classic_weight(
-                &self.consts,
-                tau,
-                eta,
-                factor.get(o & 63).copied().unwrap_or(0),
-            )
-        })
+            K::detour_weight(tau, detour.x(eta, o))
+        }
+    }
+
+    /// The classic weight τ·(η·f)^β of each offset of a decision on a ratio or product grid.
+    #[inline(always)]
+    fn classic_weigher<'a, T: Targets<K> + 'a, const L: usize, const W: usize>(
+        &'a self,
+        grid: &'a Grid<P, L, W>,
+        tables: T,
+    ) -> impl Fn(usize) -> K::Sum + Copy + 'a {
+        let factor = grid.offsets().factor_table(self.literal);
+        let consts = &self.consts;
+        move |o: usize| {
+            let (tau, eta) = tables.target(o);
+            K::classic_weight(consts, tau, eta, factor.get(o & 63).copied().unwrap_or(0))
+        }
     }
 }
 
@@ -221,17 +236,7 @@ fn roulette_or_argmax_classic<
     wheel: &mut Wheel<K>,
     greedy: bool,
 ) -> usize {
-    let tables = colony.tables(grid, at);
-    let factor = grid.offsets().factor_table(colony.literal);
-    let weigh = move |o: usize| {
-        let (tau, eta) = tables.target(o);
-        K::classic_weight(
-            &colony.consts,
-            tau,
-            eta,
-            factor.get(o & 63).copied().unwrap_or(0),
-        )
-    };
+    let weigh = colony.classic_weigher(grid, colony.tables(grid, at));
     if greedy {
         argmax_by::<K::Sum>(mask, K::SUM_ZERO, weigh)
     } else {
