@@ -286,10 +286,7 @@ impl<K: Kernel> Targets<K> for Window<'_, K> {
     #[inline(always)]
     fn target(&self, o: usize) -> (K::Tau, u16) {
         let r = usize::from(self.rel.get(o & (SLOTS - 1)).copied().unwrap_or(0));
-        match (self.tau.get(r), self.eta.get(r)) {
-            (Some(tau), Some(eta)) => (*tau, *eta),
-            _ => (K::TAU_ZERO, 0),
-        }
+        at::<K>(self.tau, self.eta, r)
     }
 }
 
@@ -299,10 +296,16 @@ impl<K: Kernel> Targets<K> for Tables<'_, K> {
     #[inline(always)]
     fn target(&self, o: usize) -> (K::Tau, u16) {
         let t = self.delta.get(o & (SLOTS - 1)).copied().unwrap_or(-1) as usize;
-        match (self.tau.get(t), self.eta.get(t)) {
-            (Some(tau), Some(eta)) => (*tau, *eta),
-            _ => (K::TAU_ZERO, 0),
-        }
+        at::<K>(self.tau, self.eta, t)
+    }
+}
+
+/// τ and η at index `i` of a decision's tables; τ = 0 and η = 0 past their ends.
+#[inline(always)]
+fn at<K: Kernel>(tau: &[K::Tau], eta: &[u16], i: usize) -> (K::Tau, u16) {
+    match (tau.get(i), eta.get(i)) {
+        (Some(tau), Some(eta)) => (*tau, *eta),
+        _ => (K::TAU_ZERO, 0),
     }
 }
 
