@@ -43,8 +43,6 @@ pub trait Kernel {
     type Weight: Copy + PartialOrd + core::fmt::Debug;
     /// Running sum of a roulette wheel, and a classic candidate's weight.
     type Sum: Copy + PartialOrd + core::fmt::Debug;
-    /// One roulette entry: a running sum and the offset it ends at.
-    type Slot: Copy + core::fmt::Debug;
     /// Path length accumulator.
     type Length: Copy + PartialOrd + core::fmt::Debug;
     /// Per-run constants.
@@ -59,8 +57,6 @@ pub trait Kernel {
     const WEIGHT_ZERO: Self::Weight;
     /// The empty sum.
     const SUM_ZERO: Self::Sum;
-    /// An unwritten roulette entry.
-    const SLOT_ZERO: Self::Slot;
     /// Constants before any run.
     const CONSTS_ZERO: Self::Consts;
 
@@ -82,12 +78,6 @@ pub trait Kernel {
     fn classic_weight(c: &Self::Consts, tau: Self::Tau, eta: u16, factor: u16) -> Self::Sum;
     /// A weight as a summand.
     fn widen(w: Self::Weight) -> Self::Sum;
-    /// The roulette entry of running sum `sum` ending at offset `o` (< 64).
-    fn slot(sum: Self::Sum, o: usize) -> Self::Slot;
-    /// The running sum of an entry.
-    fn slot_sum(s: Self::Slot) -> Self::Sum;
-    /// The offset of an entry.
-    fn slot_offset(s: Self::Slot) -> usize;
     /// Running sum of weights.
     fn add(a: Self::Sum, b: Self::Sum) -> Self::Sum;
     /// A uniform draw in `[0, sum)`.
@@ -117,9 +107,6 @@ pub enum Fixed {}
 pub enum Float {}
 
 const ONE_Q16: u32 = 1 << 16;
-
-/// Where [`Fixed`]'s roulette entry keeps the offset: above the running sum (< 2^54).
-const SLOT_SHIFT: u32 = 56;
 
 /// Largest detour code a weight is computed for: 32 halvings less one unit. Beyond it the
 /// [`Fixed`] weight is its floor of 1 anyway (τ < 2^16, so τ·2^(−32) < 1), so the colony
@@ -153,7 +140,6 @@ impl Kernel for Fixed {
     type Tau = u16;
     type Weight = u32;
     type Sum = u64;
-    type Slot = u64;
     type Length = u64;
     type Consts = Prepared<u16, u64>;
     const NAME: &'static str = "fixed";
@@ -161,7 +147,6 @@ impl Kernel for Fixed {
     const LEN_ZERO: u64 = 0;
     const WEIGHT_ZERO: u32 = 0;
     const SUM_ZERO: u64 = 0;
-    const SLOT_ZERO: u64 = 0;
     const CONSTS_ZERO: Self::Consts = Prepared {
         tau0: 0,
         tau_min: 0,
@@ -244,23 +229,6 @@ impl Kernel for Fixed {
     }
 
     #[inline(always)]
-    fn slot(sum: u64, o: usize) -> u64 {
-        // A sum is below 2^54 (see `add`), so the offset rides in the top byte: one entry,
-        // one store pair, and no second array (whose address the loop would have to keep).
-        sum | (o as u64) << SLOT_SHIFT
-    }
-
-    #[inline(always)]
-    fn slot_sum(s: u64) -> u64 {
-        s & ((1 << SLOT_SHIFT) - 1)
-    }
-
-    #[inline(always)]
-    fn slot_offset(s: u64) -> usize {
-        (s >> SLOT_SHIFT) as usize
-    }
-
-    #[inline(always)]
     fn add(a: u64, b: u64) -> u64 {
         // Every summand is below 2^48 and a decision has at most 56, so the sum cannot wrap.
         a.wrapping_add(b)
@@ -312,7 +280,6 @@ impl Kernel for Float {
     type Tau = f32;
     type Weight = f32;
     type Sum = f32;
-    type Slot = (f32, u8);
     type Length = f32;
     type Consts = Prepared<f32, f32>;
     const NAME: &'static str = "f32";
@@ -320,7 +287,6 @@ impl Kernel for Float {
     const LEN_ZERO: f32 = 0.0;
     const WEIGHT_ZERO: f32 = 0.0;
     const SUM_ZERO: f32 = 0.0;
-    const SLOT_ZERO: (f32, u8) = (0.0, 0);
     const CONSTS_ZERO: Self::Consts = Prepared {
         tau0: 0.0,
         tau_min: 0.0,
@@ -397,21 +363,6 @@ impl Kernel for Float {
     #[inline(always)]
     fn widen(w: f32) -> f32 {
         w
-    }
-
-    #[inline(always)]
-    fn slot(sum: f32, o: usize) -> (f32, u8) {
-        (sum, o as u8)
-    }
-
-    #[inline(always)]
-    fn slot_sum(s: (f32, u8)) -> f32 {
-        s.0
-    }
-
-    #[inline(always)]
-    fn slot_offset(s: (f32, u8)) -> usize {
-        usize::from(s.1)
     }
 
     #[inline(always)]

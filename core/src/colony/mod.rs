@@ -10,11 +10,13 @@
 //! `I` iterations of history. The arithmetic is the [`Kernel`] parameter: [`Fixed`] for
 //! flight, [`Float`] as the reference.
 
+mod candidates;
 mod config;
 mod kernel;
 #[cfg(test)]
 mod tuned_tests;
 mod walk;
+mod wheel;
 
 pub use config::{Algorithm, ColonyConfig, ConfigError, Preset};
 pub use kernel::{Fixed, Float, Kernel, Prepared};

@@ -20,7 +20,9 @@
 //! registers; weights are `u32` (one register, one compare); a roulette entry is one `u64`
 //! holding the running sum and the offset; the pick is a binary search.
 
+use super::candidates::{Candidate, for_each_candidate};
 use super::kernel::DETOUR_X_MAX;
+use super::wheel::{Wheel, roulette};
 use super::{Algorithm, Colony, ColonyError, Kernel};
 use crate::grid::{DETOUR_CODE_PER_HALVING, Grid, Heuristic, SLOTS, WINDOW_SPAN};
 use rand_core::Rng;
@@ -152,18 +154,18 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             return if greedy {
                 argmax::<K>(mask, weigh)
             } else {
-                roulette::<K, R>(mask, rng, wheel, move |o| K::drawable(weigh(o)))
+                roulette::<K, R>(mask, rng, wheel, move |c| K::drawable(weigh(c)))
             };
         }
         let factor = grid.offsets().factor_table(self.literal);
-        let weigh = move |o: usize| {
-            let (tau, eta) = tables.target(o);
-            K::weight(tau, eta, factor.get(o & 63).copied().unwrap_or(0))
+        let weigh = move |c: Candidate| {
+            let (tau, eta) = tables.target(c);
+            K::weight(tau, eta, c.of(factor).unwrap_or(0))
         };
         if greedy {
             argmax::<K>(mask, weigh)
         } else {
-            roulette::<K, R>(mask, rng, wheel, move |o| K::widen(weigh(o)))
+            roulette::<K, R>(mask, rng, wheel, move |c| K::widen(weigh(c)))
         }
     }
 
@@ -179,7 +181,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         let tables = self.tables(grid, at);
         if self.heuristic == Heuristic::Detour {
             let weigh = self.detour_weigher(grid, at, tables);
-            return roulette::<K, R>(mask, rng, wheel, move |o| K::drawable(weigh(o)));
+            return roulette::<K, R>(mask, rng, wheel, move |c| K::drawable(weigh(c)));
         }
         roulette::<K, R>(mask, rng, wheel, self.classic_weigher(grid, tables))
     }
@@ -192,11 +194,11 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         grid: &'a Grid<P, L, W>,
         at: u32,
         tables: T,
-    ) -> impl Fn(usize) -> K::Weight + Copy + 'a {
+    ) -> impl Fn(Candidate) -> K::Weight + Copy + 'a {
         let detour = Detour::new(grid, at, self.config.beta);
-        move |o: usize| {
-            let (tau, eta) = tables.target(o);
-            K::detour_weight(tau, detour.x(eta, o))
+        move |c: Candidate| {
+            let (tau, eta) = tables.target(c);
+            K::detour_weight(tau, detour.x(eta, c))
         }
     }
 
@@ -206,12 +208,12 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         &'a self,
         grid: &'a Grid<P, L, W>,
         tables: T,
-    ) -> impl Fn(usize) -> K::Sum + Copy + 'a {
+    ) -> impl Fn(Candidate) -> K::Sum + Copy + 'a {
         let factor = grid.offsets().factor_table(self.literal);
         let consts = &self.consts;
-        move |o: usize| {
-            let (tau, eta) = tables.target(o);
-            K::classic_weight(consts, tau, eta, factor.get(o & 63).copied().unwrap_or(0))
+        move |c: Candidate| {
+            let (tau, eta) = tables.target(c);
+            K::classic_weight(consts, tau, eta, c.of(factor).unwrap_or(0))
         }
     }
 }
@@ -269,8 +271,8 @@ impl<K: Kernel> Copy for Tables<'_, K> {}
 
 /// Where a decision reads its candidates' τ and η.
 trait Targets<K: Kernel>: Copy {
-    /// τ and η of the target of offset `o`.
-    fn target(&self, o: usize) -> (K::Tau, u16);
+    /// τ and η of the target of candidate `c`.
+    fn target(&self, c: Candidate) -> (K::Tau, u16);
 }
 
 /// The fast [`Targets`]: one slice of [`WINDOW_SPAN`] points of τ and of η, from the
@@ -284,18 +286,18 @@ struct Window<'a, K: Kernel> {
 
 impl<K: Kernel> Targets<K> for Window<'_, K> {
     #[inline(always)]
-    fn target(&self, o: usize) -> (K::Tau, u16) {
-        let r = usize::from(self.rel.get(o & (SLOTS - 1)).copied().unwrap_or(0));
+    fn target(&self, c: Candidate) -> (K::Tau, u16) {
+        let r = usize::from(c.of(self.rel).unwrap_or(0));
         at::<K>(self.tau, self.eta, r)
     }
 }
 
 impl<K: Kernel> Targets<K> for Tables<'_, K> {
-    /// τ and η of the target of offset `o`; τ = 0 and η = 0 off the grid (never for a set
-    /// mask bit of a built grid).
+    /// τ and η of the target of candidate `c`; τ = 0 and η = 0 off the grid (never for a
+    /// set mask bit of a built grid).
     #[inline(always)]
-    fn target(&self, o: usize) -> (K::Tau, u16) {
-        let t = self.delta.get(o & (SLOTS - 1)).copied().unwrap_or(-1) as usize;
+    fn target(&self, c: Candidate) -> (K::Tau, u16) {
+        let t = c.of(self.delta).unwrap_or(-1) as usize;
         at::<K>(self.tau, self.eta, t)
     }
 }
@@ -335,8 +337,8 @@ impl<'a> Detour<'a> {
     }
 
     #[inline(always)]
-    fn x(&self, eta: u16, o: usize) -> u32 {
-        let d = self.codes.get(o & (SLOTS - 1)).copied().unwrap_or(0);
+    fn x(&self, eta: u16, c: Candidate) -> u32 {
+        let d = c.of(self.codes).unwrap_or(0);
         let rel = d.wrapping_add(eta).wrapping_sub(self.base) as i16;
         // Not negative on a consistent bound (see DETOUR_BIAS); clamped if it were. One
         // `usat` on a Cortex-M.
@@ -356,108 +358,22 @@ impl<'a> Detour<'a> {
 /// only scales all weights of a decision alike (by 2^(−6), far above the weight floor).
 const DETOUR_BIAS: u16 = 6 * DETOUR_CODE_PER_HALVING as u16;
 
-/// Calls `f` for every set bit of `mask`, lowest first. Two 32-bit halves: the 64-bit
-/// bit tricks cost twice as much on a 32-bit core. At most 64 calls.
-#[inline(always)]
-fn for_each_bit(mask: u64, mut f: impl FnMut(usize)) {
-    // One loop body for both halves: the high half waits in `next` (not a register the
-    // loop needs) and `base` moves to 32 once.
-    let mut bits = mask as u32;
-    let mut next = (mask >> 32) as u32;
-    let mut base = 0usize;
-    for _ in 0..2 {
-        while bits != 0 {
-            f(base + bits.trailing_zeros() as usize);
-            bits &= bits - 1;
-        }
-        bits = next;
-        next = 0;
-        base = 32;
-    }
-}
-
 /// The set offset with the largest weight; ties go to the lowest offset.
 #[inline(always)]
-fn argmax<K: Kernel>(mask: u64, weigh: impl Fn(usize) -> K::Weight) -> usize {
+fn argmax<K: Kernel>(mask: u64, weigh: impl Fn(Candidate) -> K::Weight) -> usize {
     argmax_by::<K::Weight>(mask, K::WEIGHT_ZERO, weigh)
 }
 
 /// [`argmax`] over any ordered weight, starting from `zero`. Not inlined: a loop of its own
 /// gets registers of its own (inlined into the walk, its table addresses spilled).
 #[inline(never)]
-fn argmax_by<Wt: PartialOrd + Copy>(mask: u64, zero: Wt, weigh: impl Fn(usize) -> Wt) -> usize {
-    let mut best_o = mask.trailing_zeros() as usize;
-    let mut best_w = zero;
-    for_each_bit(mask, |o| {
-        let w = weigh(o);
-        if w > best_w {
-            best_w = w;
-            best_o = o;
+fn argmax_by<Wt: PartialOrd + Copy>(mask: u64, zero: Wt, weigh: impl Fn(Candidate) -> Wt) -> usize {
+    let mut best = (zero, mask.trailing_zeros() as usize);
+    for_each_candidate(mask, |c| {
+        let w = weigh(c);
+        if w > best.0 {
+            best = (w, c.offset());
         }
     });
-    best_o
-}
-
-/// Roulette wheel: candidate `c` is drawn with probability weight(c) / Σ weights. A
-/// zero-weight candidate is never drawn; if every weight is zero, the lowest offset.
-#[inline(never)]
-fn roulette<K: Kernel, R: Rng>(
-    mask: u64,
-    rng: &mut R,
-    wheel: &mut Wheel<K>,
-    weigh: impl Fn(usize) -> K::Sum,
-) -> usize {
-    let Wheel { slots } = wheel;
-    let mut n = 0usize;
-    let mut sum = K::SUM_ZERO;
-    for_each_bit(mask, |o| {
-        sum = K::add(sum, weigh(o));
-        // A u64 mask has at most 64 bits, so `n & 63` never wraps onto a written slot; the
-        // mask only spares the bounds check.
-        if let Some(slot) = slots.get_mut(n & (SLOTS - 1)) {
-            *slot = K::slot(sum, o);
-        }
-        n += 1;
-    });
-    let first = mask.trailing_zeros() as usize;
-    if sum.partial_cmp(&K::SUM_ZERO) != Some(core::cmp::Ordering::Greater) {
-        return first;
-    }
-    let r = K::draw(sum, rng);
-    // The first running sum above r: a binary search, as the sums never decrease.
-    let drawn = slots
-        .get(..n)
-        .map_or(n, |c| c.partition_point(|c| K::slot_sum(*c) <= r));
-    match slots.get(drawn).filter(|_| drawn < n) {
-        Some(s) => K::slot_offset(*s),
-        // Only reachable through f32 rounding (r == sum): take the last positive weight.
-        None => last_positive::<K>(slots, n).unwrap_or(first),
-    }
-}
-
-/// The roulette wheel's entries (running sum and offset), reused across one iteration's
-/// decisions.
-struct Wheel<K: Kernel> {
-    slots: [K::Slot; SLOTS],
-}
-
-impl<K: Kernel> Wheel<K> {
-    fn new() -> Self {
-        Wheel {
-            slots: [K::SLOT_ZERO; SLOTS],
-        }
-    }
-}
-
-fn last_positive<K: Kernel>(slots: &[K::Slot; SLOTS], n: usize) -> Option<usize> {
-    let mut prev = K::SUM_ZERO;
-    let mut found = None;
-    for s in slots.iter().take(n) {
-        let c = K::slot_sum(*s);
-        if c > prev {
-            found = Some(K::slot_offset(*s));
-        }
-        prev = c;
-    }
-    found
+    best.1
 }
