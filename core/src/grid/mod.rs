@@ -262,7 +262,12 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
     pub fn mask(&self, g: u32) -> u64 {
         let Some(r) = self.rank(g) else { return 0 };
         match self.masks.get(r as usize) {
-            Some(b) => u64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], 0]),
+            // Two overlapping 32-bit words (bytes 0-3 and 3-6): two loads on a 32-bit core.
+            Some(b) => {
+                let lo = u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+                let hi = u32::from_le_bytes([b[3], b[4], b[5], b[6]]) >> 8;
+                u64::from(lo) | u64::from(hi) << 32
+            }
             None => 0,
         }
     }
