@@ -246,7 +246,9 @@ impl Kernel for Fixed {
 
     #[inline(always)]
     fn len_add(a: u64, b: u64) -> u64 {
-        a.saturating_add(b)
+        // A move is at most 2^32 ([`Offsets::fixed`]: D/D_max in 32 fractional bits), so a
+        // path of fewer than 2^32 moves cannot wrap: two instructions, not a saturation.
+        a.wrapping_add(b)
     }
 
     #[inline(always)]

@@ -344,6 +344,15 @@ mod tests {
     }
 
     #[test]
+    fn fixed_move_lengths_are_at_most_one_longest_move() {
+        let g = paper();
+        let o = g.offsets();
+        let longest = (0..o.count()).map(|i| o.fixed(i)).max();
+        assert_eq!(longest, Some(1 << LENGTH_FRAC_BITS));
+        assert!((0..o.count()).all(|i| o.fixed(i) > 0));
+    }
+
+    #[test]
     fn every_live_point_but_the_goal_has_a_move_and_the_goal_has_none() {
         let g = paper();
         let last = g.planes() - 1;

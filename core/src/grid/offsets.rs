@@ -167,7 +167,8 @@ impl Offsets {
         self.single.get(o & (SLOTS - 1)).copied().unwrap_or(0.0)
     }
 
-    /// Move length of offset `o` in fixed point ([`LENGTH_FRAC_BITS`]).
+    /// Move length of offset `o` in fixed point: `D(o)/D_max` with [`LENGTH_FRAC_BITS`]
+    /// fractional bits, so at most 2^32 (the colony's length sums rely on it).
     #[inline]
     pub fn fixed(&self, o: usize) -> u64 {
         self.fixed.get(o & (SLOTS - 1)).copied().unwrap_or(0)
