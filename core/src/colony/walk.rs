@@ -339,10 +339,14 @@ impl<'a> Detour<'a> {
     #[inline(always)]
     fn x(&self, eta: u16, c: Candidate) -> u32 {
         let d = c.of(self.codes).unwrap_or(0);
-        let rel = d.wrapping_add(eta).wrapping_sub(self.base) as i16;
+        // The point codes wrap (mod 2^16), so only their difference is taken modulo 2^16;
+        // the offset's code is small (below 2^13: λ·D/h0 of one move) and added after, so
+        // that a far worse target clamps high rather than wrapping round to the best
+        // weight. A subtraction and one `sxtah` on a Cortex-M4.
+        let rel = i32::from(eta.wrapping_sub(self.base) as i16) + i32::from(d);
         // Not negative on a consistent bound (see DETOUR_BIAS); clamped if it were. One
         // `usat` on a Cortex-M.
-        let x = i32::from(rel).clamp(0, DETOUR_X_MAX as i32) as u32;
+        let x = rel.clamp(0, DETOUR_X_MAX as i32) as u32;
         if self.beta == 1 {
             x
         } else {
@@ -376,4 +380,36 @@ fn argmax_by<Wt: PartialOrd + Copy>(mask: u64, zero: Wt, weigh: impl Fn(Candidat
         }
     });
     best.1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn x_of(eta: u16, base: u16, code: u16, beta: u32) -> u32 {
+        let codes = [code; SLOTS];
+        let detour = Detour {
+            codes: &codes,
+            base,
+            beta,
+        };
+        let mut x = None;
+        for_each_candidate(1 << 40, |c| x = Some(detour.x(eta, c)));
+        x.unwrap_or(u32::MAX)
+    }
+
+    #[test]
+    fn the_detour_code_difference_wraps_only_between_point_codes() {
+        // Plain difference, and across the 2^16 wrap of the point codes.
+        assert_eq!(x_of(500, 200, 100, 1), 400);
+        assert_eq!(x_of(10, 65_000, 100, 1), 546 + 100);
+        // A target far worse than the current point clamps high (weight ~0): the offset's
+        // code must not carry the sum past i16 and wrap it round to "best".
+        assert_eq!(x_of(32_700, 0, 100, 1), DETOUR_X_MAX);
+        // Better than the bias allows: clamped at 0.
+        assert_eq!(x_of(0, 300, 100, 1), 0);
+        // β scales the code, and the clamp still holds.
+        assert_eq!(x_of(500, 200, 100, 3), 1200);
+        assert_eq!(x_of(1500, 200, 100, 3), DETOUR_X_MAX);
+    }
 }
