@@ -107,7 +107,9 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         at: u32,
     ) -> Option<Window<'a, K>> {
         let (d0, rel) = grid.offsets().window()?;
-        let from = usize::try_from(i64::from(at) + i64::from(d0)).ok()?;
+        // Wrapping: a window starting before point 0 wraps past the tables' end and fails
+        // the slice below like one ending past it.
+        let from = at.wrapping_add_signed(d0) as usize;
         let to = from.checked_add(WINDOW_SPAN)?;
         Some(Window {
             tau: self.tau.get(from..to)?.try_into().ok()?,
