@@ -7,8 +7,8 @@
 //! orthogonal to S→G by one Gram–Schmidt step and normalised; the third is their cross
 //! product, so the frame is right-handed. The cross-section is centred on the S→G line.
 
-use crate::geometry::{Vec3, vec3};
-use crate::scene::{MainAxis, Scene, SceneError};
+use crate::geometry::{Aabb, Vec3, vec3};
+use crate::scene::{MainAxis, Scene, SceneError, SceneParams};
 
 /// Grid coordinates of one point: plane, row, column.
 pub type GridCoord = [u32; 3];
@@ -28,9 +28,14 @@ pub struct Frame {
 impl Frame {
     /// The frame of a scene; fails when start or goal are not grid points of frame `"x"`.
     pub fn new<const O: usize>(scene: &Scene<O>) -> Result<Frame, SceneError> {
-        match scene.params().main_axis {
-            MainAxis::X => x_frame(scene),
-            MainAxis::StartGoal => start_goal_frame(scene),
+        // The work is not generic over the obstacle count, so it is compiled once.
+        Frame::of(scene.params(), scene.bounds(), scene.tolerance())
+    }
+
+    fn of(p: &SceneParams, bounds: &Aabb, tol: f64) -> Result<Frame, SceneError> {
+        match p.main_axis {
+            MainAxis::X => x_frame(p, tol),
+            MainAxis::StartGoal => start_goal_frame(p, bounds),
         }
     }
 
@@ -100,9 +105,7 @@ impl Frame {
     }
 }
 
-fn x_frame<const O: usize>(scene: &Scene<O>) -> Result<Frame, SceneError> {
-    let p = scene.params();
-    let tol = scene.tolerance();
+fn x_frame(p: &SceneParams, tol: f64) -> Result<Frame, SceneError> {
     let min = p.bounds_min;
     let count = |(lo, hi, h): (f64, f64, f64)| -> Result<u32, SceneError> {
         let steps = libm::floor((hi - lo) / h + 1e-9);
@@ -147,8 +150,7 @@ fn x_frame<const O: usize>(scene: &Scene<O>) -> Result<Frame, SceneError> {
     })
 }
 
-fn start_goal_frame<const O: usize>(scene: &Scene<O>) -> Result<Frame, SceneError> {
-    let p = scene.params();
+fn start_goal_frame(p: &SceneParams, b: &Aabb) -> Result<Frame, SceneError> {
     let s = vec3(p.start);
     let sg = vec3(p.goal) - s;
     let dist = sg.norm();
@@ -166,7 +168,6 @@ fn start_goal_frame<const O: usize>(scene: &Scene<O>) -> Result<Frame, SceneErro
     if n >= f64::from(u32::MAX / 4) {
         return Err(SceneError::GridTooLarge);
     }
-    let b = scene.bounds();
     let mut half = [0.0_f64; 2];
     for corner in 0..8u8 {
         let c = Vec3::new(
