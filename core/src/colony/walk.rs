@@ -38,21 +38,41 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     ) -> Result<(), ColonyError> {
         // Cleared once per iteration, not per decision: a roulette only reads what it wrote.
         let mut wheel = Wheel::<K>::new();
+        let rule = self.rule();
         for a in 0..usize::from(self.config.ants).min(A) {
-            self.walk(grid, rng, a, &mut wheel)?;
+            match rule {
+                rule::RATIO => self.walk::<R, L, W, { rule::RATIO }>(grid, rng, a, &mut wheel),
+                rule::DETOUR => self.walk::<R, L, W, { rule::DETOUR }>(grid, rng, a, &mut wheel),
+                rule::BETA => self.walk::<R, L, W, { rule::BETA }>(grid, rng, a, &mut wheel),
+                _ => self.walk::<R, L, W, { rule::CLASSIC }>(grid, rng, a, &mut wheel),
+            }?;
             self.offer_best(grid, a);
         }
         Ok(())
     }
 
-    fn walk<R: Rng, const L: usize, const W: usize>(
+    /// The [`rule`] of this run's configuration.
+    fn rule(&self) -> u8 {
+        if self.config.algorithm != Algorithm::Improved {
+            rule::CLASSIC
+        } else if self.heuristic == Heuristic::Detour {
+            rule::DETOUR
+        } else if !self.consts_beta_one {
+            rule::BETA
+        } else {
+            rule::RATIO
+        }
+    }
+
+    /// One ant's walk under rule `RULE` (a constant: each rule gets a loop of its own).
+    fn walk<R: Rng, const L: usize, const W: usize, const RULE: u8>(
         &mut self,
         grid: &Grid<P, L, W>,
         rng: &mut R,
         a: usize,
         wheel: &mut Wheel<K>,
     ) -> Result<(), ColonyError> {
-        let improved = self.config.algorithm == Algorithm::Improved;
+        let improved = RULE != rule::CLASSIC;
         let mut at = grid.start();
         let mut len = K::LEN_ZERO;
         for m in 0..self.moves {
@@ -61,7 +81,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
                 return Err(ColonyError::Stuck);
             }
             let o = if improved {
-                self.choose_improved(grid, rng, at, mask, wheel)
+                self.choose_improved::<R, L, W, RULE>(grid, rng, at, mask, wheel)
             } else {
                 self.choose_classic(grid, rng, at, mask, wheel)
             };
@@ -120,7 +140,8 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 
     /// Eq. (10): with probability q0 the largest τ·η (ties to the lowest offset), else the
     /// roulette wheel of eq. (9).
-    fn choose_improved<R: Rng, const L: usize, const W: usize>(
+    #[inline(always)]
+    fn choose_improved<R: Rng, const L: usize, const W: usize, const RULE: u8>(
         &self,
         grid: &Grid<P, L, W>,
         rng: &mut R,
@@ -129,19 +150,22 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         wheel: &mut Wheel<K>,
     ) -> usize {
         let greedy = u64::from(rng.next_u32()) < self.q0_threshold;
-        if !self.consts_beta_one && self.heuristic != Heuristic::Detour {
+        if RULE == rule::BETA {
             return roulette_or_argmax_classic(self, grid, rng, at, mask, wheel, greedy);
         }
         match self.window(grid, at) {
-            Some(w) => self.improved_on(grid, rng, at, mask, wheel, greedy, w),
-            None => self.improved_on(grid, rng, at, mask, wheel, greedy, self.tables(grid, at)),
+            Some(w) => self.improved_on::<R, _, L, W, RULE>(grid, rng, at, mask, wheel, greedy, w),
+            None => {
+                let t = self.tables(grid, at);
+                self.improved_on::<R, _, L, W, RULE>(grid, rng, at, mask, wheel, greedy, t)
+            }
         }
     }
 
     /// [`Colony::choose_improved`] through the targets `tables` gives.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn improved_on<R: Rng, T: Targets<K>, const L: usize, const W: usize>(
+    fn improved_on<R: Rng, T: Targets<K>, const L: usize, const W: usize, const RULE: u8>(
         &self,
         grid: &Grid<P, L, W>,
         rng: &mut R,
@@ -151,7 +175,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         greedy: bool,
         tables: T,
     ) -> usize {
-        if self.heuristic == Heuristic::Detour {
+        if RULE == rule::DETOUR {
             let weigh = self.detour_weigher(grid, at, tables);
             return if greedy {
                 argmax::<K>(mask, weigh)
@@ -218,6 +242,20 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             K::classic_weight(consts, tau, eta, c.of(factor).unwrap_or(0))
         }
     }
+}
+
+/// How a run picks its moves, fixed for the whole run and given to the walk as a constant,
+/// so that each rule has a walk loop of its own and no move tests which rule applies
+/// (issue 4: about 14 instructions per move on a Cortex-M4).
+mod rule {
+    /// Improved, β = 1, ratio or product grid: τ·⌊η·f⌋.
+    pub(super) const RATIO: u8 = 0;
+    /// Improved on a detour grid (any β).
+    pub(super) const DETOUR: u8 = 1;
+    /// Improved, β ≠ 1, ratio or product grid: the classic weight.
+    pub(super) const BETA: u8 = 2;
+    /// Ant System.
+    pub(super) const CLASSIC: u8 = 3;
 }
 
 /// An improved decision with β ≠ 1 on a ratio or product grid: the classic weight
