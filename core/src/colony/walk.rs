@@ -176,10 +176,20 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         tables: T,
     ) -> usize {
         if RULE == rule::DETOUR {
-            let weigh = self.detour_weigher(grid, at, tables);
+            // The roulette's loop needs a register more than the argmax's (its running sum
+            // takes two): with β = 1 a constant, the test of β and β's register go (issue
+            // 4: 29 instructions per candidate, was 34). The argmax keeps the test, which
+            // LLVM hoists out of its loop; specialised, its loop measured worse.
             return if greedy {
-                argmax::<K>(mask, weigh)
+                argmax::<K>(
+                    mask,
+                    self.detour_weigher::<T, L, W, false>(grid, at, tables),
+                )
+            } else if T::HOT && self.consts_beta_one {
+                let weigh = self.detour_weigher::<T, L, W, true>(grid, at, tables);
+                roulette::<K, R>(mask, rng, wheel, move |c| K::drawable(weigh(c)))
             } else {
+                let weigh = self.detour_weigher::<T, L, W, false>(grid, at, tables);
                 roulette::<K, R>(mask, rng, wheel, move |c| K::drawable(weigh(c)))
             };
         }
@@ -206,16 +216,16 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     ) -> usize {
         let tables = self.tables(grid, at);
         if self.heuristic == Heuristic::Detour {
-            let weigh = self.detour_weigher(grid, at, tables);
+            let weigh = self.detour_weigher::<_, L, W, false>(grid, at, tables);
             return roulette::<K, R>(mask, rng, wheel, move |c| K::drawable(weigh(c)));
         }
         roulette::<K, R>(mask, rng, wheel, self.classic_weigher(grid, tables))
     }
 
     /// The detour weight of each offset of the decision at `at` (what the argmax compares;
-    /// a roulette draws on its [`Kernel::drawable`]).
+    /// a roulette draws on its [`Kernel::drawable`]). `ONE`: β is known to be 1.
     #[inline(always)]
-    fn detour_weigher<'a, T: Targets<K> + 'a, const L: usize, const W: usize>(
+    fn detour_weigher<'a, T: Targets<K> + 'a, const L: usize, const W: usize, const ONE: bool>(
         &self,
         grid: &'a Grid<P, L, W>,
         at: u32,
@@ -224,7 +234,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         let detour = Detour::new(grid, at, self.config.beta);
         move |c: Candidate| {
             let (tau, eta) = tables.target(c);
-            K::detour_weight(tau, detour.x(eta, c))
+            K::detour_weight(tau, detour.x::<ONE>(eta, c))
         }
     }
 
@@ -311,6 +321,10 @@ impl<K: Kernel> Copy for Tables<'_, K> {}
 
 /// Where a decision reads its candidates' τ and η.
 trait Targets<K: Kernel>: Copy {
+    /// Whether most decisions read through these targets, so that a loop specialised for
+    /// β = 1 earns its flash.
+    const HOT: bool;
+
     /// τ and η of the target of candidate `c`.
     fn target(&self, c: Candidate) -> (K::Tau, u16);
 }
@@ -325,6 +339,8 @@ struct Window<'a, K: Kernel> {
 }
 
 impl<K: Kernel> Targets<K> for Window<'_, K> {
+    const HOT: bool = true;
+
     #[inline(always)]
     fn target(&self, c: Candidate) -> (K::Tau, u16) {
         let r = usize::from(c.of(self.rel).unwrap_or(0));
@@ -333,6 +349,8 @@ impl<K: Kernel> Targets<K> for Window<'_, K> {
 }
 
 impl<K: Kernel> Targets<K> for Tables<'_, K> {
+    const HOT: bool = false;
+
     /// τ and η of the target of candidate `c`; τ = 0 and η = 0 off the grid (never for a
     /// set mask bit of a built grid).
     #[inline(always)]
@@ -376,8 +394,9 @@ impl<'a> Detour<'a> {
         }
     }
 
+    /// The code of candidate `c` with target code `eta`; `ONE`: β is known to be 1.
     #[inline(always)]
-    fn x(&self, eta: u16, c: Candidate) -> u32 {
+    fn x<const ONE: bool>(&self, eta: u16, c: Candidate) -> u32 {
         let d = c.of(self.codes).unwrap_or(0);
         // The point codes wrap (mod 2^16), so only their difference is taken modulo 2^16;
         // the offset's code is small (below 2^13: λ·D/h0 of one move) and added after, so
@@ -387,7 +406,7 @@ impl<'a> Detour<'a> {
         // Not negative on a consistent bound (see DETOUR_BIAS); clamped if it were. One
         // `usat` on a Cortex-M.
         let x = rel.clamp(0, DETOUR_X_MAX as i32) as u32;
-        if self.beta == 1 {
+        if ONE || self.beta == 1 {
             x
         } else {
             x.saturating_mul(self.beta).min(DETOUR_X_MAX)
@@ -434,7 +453,7 @@ mod tests {
             beta,
         };
         let mut x = None;
-        for_each_candidate(1 << 40, |c| x = Some(detour.x(eta, c)));
+        for_each_candidate(1 << 40, |c| x = Some(detour.x::<false>(eta, c)));
         x.unwrap_or(u32::MAX)
     }
 
