@@ -8,17 +8,19 @@
 //! candidates by the mask's popcount (at most [`MAX_OFFSETS`](crate::grid::MAX_OFFSETS)).
 //!
 //! On a [`Heuristic::Detour`] grid the candidate's weight is τ·2^(−x/64), where
-//! `x = (d(o) + c(t) − c(here) + DETOUR_BIAS) mod 2^16`, clamped to `[0, DETOUR_X_MAX]`,
-//! from the log-domain codes of the offset and of the target and current points: the same
+//! `x = ((c(t) − c(here) + DETOUR_BIAS) mod 2^16) + d(o)`, clamped to `[0, DETOUR_X_MAX]`,
+//! from the log-domain codes of the target and current points and of the offset: the same
 //! τ·η, divided by a factor that is common to all candidates of the decision (so eqs. 9–10
 //! pick exactly as with τ·η).
 //!
-//! Why it is shaped as it is (instruction counts on a Cortex-M4F, issue 4): a decision takes
-//! its tables out once ([`Window`]: one 256-point slice of τ and of η indexed by a byte,
-//! so no candidate needs a bounds check; [`Tables`] otherwise); argmax and roulette are
-//! functions of their own, not inlined, so that their loops keep the table addresses in
-//! registers; weights are `u32` (one register, one compare); a roulette entry is one `u64`
-//! holding the running sum and the offset; the pick is a binary search.
+//! Why it is shaped as it is (instruction counts on a Cortex-M4F, issue 4): the move rule
+//! is a constant of the walk (one loop per rule, no per-move test of the configuration); a
+//! decision takes its tables out once ([`Window`]: one 256-point slice of τ and of η
+//! indexed by a byte, so no candidate needs a bounds check; [`Tables`] otherwise); argmax
+//! and roulette are functions of their own, not inlined, so that their loops keep the
+//! table addresses in registers; candidates come in two mask halves that read their own
+//! table halves ([`super::candidates`]); weights are `u32` (one register, one compare);
+//! the roulette keeps running sums at the candidates' offsets ([`super::wheel`]).
 
 use super::candidates::{Candidate, for_each_candidate};
 use super::kernel::DETOUR_X_MAX;
