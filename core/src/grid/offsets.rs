@@ -68,8 +68,9 @@ impl Offsets {
         t
     }
 
-    /// [`Offsets::build`] in place: the tables are 2 KB, which a microcontroller's stack
-    /// should not carry as a temporary.
+    /// Tables for `window` on `frame`, built in place: the tables are 2 KB, which a
+    /// microcontroller's stack should not carry as a temporary. The scene guarantees
+    /// `(2a+1)(2b+1) <= MAX_OFFSETS`.
     pub(crate) fn rebuild(&mut self, frame: &Frame, window: [u16; 2]) {
         *self = Offsets::new();
         let t = self;
