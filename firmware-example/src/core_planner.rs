@@ -612,6 +612,27 @@ mod tests {
     use super::*;
     use spacearm_core::colony::Float;
 
+    /// Starts an improved plan with `seed` and `preset` and steps it to the end.
+    fn plan_to_end(p: &mut CorePlanner<Fixed>, seed: u64, preset: wire::Preset) -> PlanRequest {
+        let req = PlanRequest {
+            seed,
+            algorithm: wire::Algorithm::Improved,
+            preset,
+        };
+        p.start(&req).unwrap();
+        while !p.step().unwrap() {}
+        req
+    }
+
+    /// The core's own scene for an uploaded one (what the host would load).
+    fn core_scene(scene: &SceneMsg) -> std::boxed::Box<Scene<SCENE_OBSTACLES>> {
+        let mut core_scene = std::boxed::Box::new(Scene::<SCENE_OBSTACLES>::new());
+        let verts: std::vec::Vec<Vertices> = scene.obstacles.iter().map(widen_vertices).collect();
+        let refs: std::vec::Vec<&[[f64; 3]]> = verts.iter().map(|v| v.as_slice()).collect();
+        core_scene.rebuild(scene_params(scene), &refs).unwrap();
+        core_scene
+    }
+
     /// The planner's state is the grid plus the larger of the colony and the
     /// scene: within the 48 KB budget with the fixed-point colony.
     #[test]
@@ -633,13 +654,7 @@ mod tests {
     fn plans_the_paper_scene_like_the_core() {
         let mut p = std::boxed::Box::new(CorePlanner::<Fixed>::new());
         p.load_scene(&crate::planner::paper_scene()).unwrap();
-        let req = PlanRequest {
-            seed: 1,
-            algorithm: wire::Algorithm::Improved,
-            preset: wire::Preset::Paper,
-        };
-        p.start(&req).unwrap();
-        while !p.step().unwrap() {}
+        plan_to_end(&mut p, 1, wire::Preset::Paper);
         // The seed-1 paper-preset hash host-sim prints for scenes/paper.toml.
         assert_eq!(p.hash(), Some(0x4b30_c5ec_5f87_0b0c));
         assert_eq!(p.grid().heuristic(), Heuristic::Ratio);
@@ -654,13 +669,7 @@ mod tests {
         assert_eq!(p.smooth_best(&scene).err(), Some(PlanError::NoPlan));
         p.load_scene(&scene).unwrap();
         assert_eq!(p.smooth_best(&scene).err(), Some(PlanError::NoPlan));
-        let req = PlanRequest {
-            seed: 3,
-            algorithm: wire::Algorithm::Improved,
-            preset: wire::Preset::Paper,
-        };
-        p.start(&req).unwrap();
-        while !p.step().unwrap() {}
+        let req = plan_to_end(&mut p, 3, wire::Preset::Paper);
         let hash = p.hash();
         let grid_length = p.best_length().unwrap();
         let path: std::vec::Vec<[f64; 3]> = p
@@ -679,10 +688,7 @@ mod tests {
         assert_eq!(s.points().first(), path.first());
         assert_eq!(s.points().last(), path.last());
         // The core's smoother on the same path and scene, directly.
-        let mut core_scene = std::boxed::Box::new(Scene::<SCENE_OBSTACLES>::new());
-        let verts: std::vec::Vec<Vertices> = scene.obstacles.iter().map(widen_vertices).collect();
-        let refs: std::vec::Vec<&[[f64; 3]]> = verts.iter().map(|v| v.as_slice()).collect();
-        core_scene.rebuild(scene_params(&scene), &refs).unwrap();
+        let core_scene = core_scene(&scene);
         let direct: SmoothedPath = smooth(&core_scene, &path, &SmoothConfig::new()).unwrap();
         assert_eq!(s, direct);
         // host-sim plan --seed 3 --smooth: best of 4 came from rank 0, this path.
@@ -732,20 +738,11 @@ mod tests {
         p.load_scene(&scene).unwrap();
         assert_eq!(p.grid().heuristic(), Heuristic::Detour);
         assert_eq!(p.grid().detour_lambda(), Some(DETOUR_LAMBDA));
-        let req = PlanRequest {
-            seed: 1,
-            algorithm: wire::Algorithm::Improved,
-            preset: wire::Preset::Tuned,
-        };
-        p.start(&req).unwrap();
-        while !p.step().unwrap() {}
+        plan_to_end(&mut p, 1, wire::Preset::Tuned);
         let fw = p.hash();
 
         // The core directly, on its own detour grid.
-        let mut core_scene = std::boxed::Box::new(Scene::<SCENE_OBSTACLES>::new());
-        let verts: std::vec::Vec<Vertices> = scene.obstacles.iter().map(widen_vertices).collect();
-        let refs: std::vec::Vec<&[[f64; 3]]> = verts.iter().map(|v| v.as_slice()).collect();
-        core_scene.rebuild(scene_params(&scene), &refs).unwrap();
+        let core_scene = core_scene(&scene);
         let mut grid = std::boxed::Box::new(SmallGrid::new());
         grid.build(&core_scene, CorePreset::Tuned.heuristic())
             .unwrap();
