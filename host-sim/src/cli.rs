@@ -68,9 +68,17 @@ pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
-            // --help and --version
-            let _ = e.print();
-            return ExitCode::SUCCESS;
+            // --help and --version, on stdout: a write error is exit code 1 as everywhere.
+            return match e
+                .print()
+                .and_then(|()| std::io::Write::flush(&mut std::io::stdout()))
+            {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(err) => fail(
+                    Mode::default(),
+                    &CliError::write(format!("cannot write to stdout: {err}")),
+                ),
+            };
         }
         Err(e) => {
             // A usage error: one line (exit 2), and the JSON error object under --json.
@@ -79,14 +87,15 @@ pub fn main() -> ExitCode {
             return fail(mode, &CliError::input(one_line(&e.to_string())));
         }
     };
+    // One path for every command: a report and its files, `finish` writes and prints.
     match &cli.command {
-        Command::Plan(a) => finish(a.mode(), commands::plan::run(a)),
-        Command::Bench(a) => finish(a.mode(), commands::bench::run(a)),
-        Command::Verify(a) => finish(a.mode(), commands::verify::run(a)),
-        Command::Plot(a) => finish(a.mode(), commands::plot::run(a)),
-        Command::Model(a) => commands::emit(a.common.json, commands::model::run(a)),
-        Command::Kinematics(a) => commands::emit(a.common.json, commands::kinematics::run(a)),
-        Command::Track(a) => finish(a.mode(), commands::track::run(a)),
+        Command::Plan(a) => finish(a.common.mode(), commands::plan::run(a)),
+        Command::Bench(a) => finish(a.common.mode(), commands::bench::run(a)),
+        Command::Verify(a) => finish(a.common.mode(), commands::verify::run(a)),
+        Command::Plot(a) => finish(a.common.mode(), commands::plot::run(a)),
+        Command::Model(a) => finish(a.common.mode(), commands::model::run(a)),
+        Command::Kinematics(a) => finish(a.common.mode(), commands::kinematics::run(a)),
+        Command::Track(a) => finish(a.common.mode(), commands::track::run(a)),
     }
 }
 
@@ -107,7 +116,7 @@ pub struct CommonFlags {
     /// Print one JSON object on stdout and nothing else there.
     #[arg(long)]
     pub json: bool,
-    /// No progress bars or informational lines.
+    /// No progress bars.
     #[arg(long, short)]
     pub quiet: bool,
 }

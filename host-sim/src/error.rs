@@ -1,5 +1,5 @@
-//! Errors with exit codes: 2 for bad input (SPEC §7), 1 for failed checks and internal
-//! errors. Every error is one line.
+//! Errors with exit codes: 2 for bad input (SPEC §7), 1 for failed checks, outputs that
+//! could not be written and internal errors. Every error is one line.
 
 use std::fmt;
 
@@ -23,6 +23,15 @@ impl CliError {
 
     /// A check that failed (for example `verify`): exit code 1.
     pub fn failed(message: impl Into<String>) -> Self {
+        CliError {
+            code: 1,
+            message: one_line(message.into()),
+        }
+    }
+
+    /// An output (stdout, a file) that could not be written: exit code 1. The input was fine;
+    /// the place it was to go was not.
+    pub fn write(message: impl Into<String>) -> Self {
         CliError {
             code: 1,
             message: one_line(message.into()),

@@ -1,7 +1,8 @@
 //! Summary statistics of a batch of runs (the columns of Table 5).
 
-/// Mean, extremes, population standard deviation, share of optimal runs, mean time.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Mean, extremes, population standard deviation, share of optimal runs, mean time: the
+/// SPEC §7 STATS object as it serialises.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Summary {
     /// Mean length.
     pub mean: f64,
@@ -37,18 +38,6 @@ impl Summary {
             std: var.sqrt(),
             optimal_share: optimal as f64 / n,
             mean_time_ms: runs.iter().map(|r| r.1).sum::<f64>() / n,
-        })
-    }
-
-    /// The SPEC §7 STATS object.
-    pub fn json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "mean": self.mean,
-            "min": self.min,
-            "max": self.max,
-            "std": self.std,
-            "optimal_share": self.optimal_share,
-            "mean_time_ms": self.mean_time_ms,
         })
     }
 }

@@ -161,6 +161,6 @@ fn bad_tracking_options_are_refused_with_exit_2() {
     assert_bad_input(&run(&["track", scene, "--speed", "0", "--json"]), "--speed");
     assert_bad_input(
         &run(&["track", scene, "--reach-fraction", "1.5", "--json"]),
-        "reach_fraction",
+        "--reach-fraction",
     );
 }

@@ -440,9 +440,11 @@ fn plan_smooth_adds_the_spec_keys_and_keeps_the_others() {
         },
     };
     for algorithm in [Algorithm::Optimal, Algorithm::Improved] {
-        let plain = plan(&args(false, algorithm)).unwrap().json;
-        let with = plan(&args(true, algorithm)).unwrap();
-        let j = &with.json;
+        use host_sim::output::Report as _;
+        let report = |smooth| plan(&args(smooth, algorithm)).unwrap().report;
+        let plain = serde_json::to_value(report(false)).unwrap();
+        let with = report(true);
+        let j = &serde_json::to_value(&with).unwrap();
         for key in [
             "scene",
             "algorithm",
@@ -476,6 +478,6 @@ fn plan_smooth_adds_the_spec_keys_and_keeps_the_others() {
         assert!((recomputed - len).abs() < 1e-9);
         assert!(len <= j["length"].as_f64().unwrap());
         World::of(&paper_scene().unwrap()).check(&pts).unwrap();
-        assert!(with.text.contains("smoothed"));
+        assert!(with.text().contains("smoothed"));
     }
 }

@@ -6,17 +6,19 @@
 use super::ColonyFlags;
 use crate::cli::CommonFlags;
 use crate::error::CliError;
-use crate::output::{Mode, Report};
+use crate::files::{self, Outputs};
+use crate::limits;
+use crate::output::{Finished, Report};
 use crate::planner::{Outcome, Prepared, Request, SmoothOutcome, config_for, run_smoothed};
 use crate::scene_file::SceneFile;
 use crate::stats::Summary;
 use crate::table::{Column, Format, Table};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use rayon::prelude::*;
-use serde_json::json;
+use serde::Serialize;
 use spacearm_core::params::Algorithm;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `bench`.
 #[derive(clap::Args, Debug)]
@@ -40,50 +42,193 @@ pub struct BenchArgs {
     pub common: CommonFlags,
 }
 
-impl BenchArgs {
-    /// Output mode.
-    pub fn mode(&self) -> Mode {
-        self.common.mode()
-    }
+/// One run's figures: grid length and time, smoothed length and smoothing time. Only these
+/// are kept, so memory does not grow with the paths and histories of `--runs` runs.
+#[derive(Clone, Copy, Debug)]
+struct RunFigures {
+    length: f64,
+    millis: f64,
+    smoothed: f64,
+    smooth_millis: f64,
+}
+
+/// The two colonies' entries of a JSON object, in SPEC order.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Colonies<T> {
+    /// The improved colony.
+    pub improved: T,
+    /// The classic colony.
+    pub classic: T,
+}
+
+/// The report of `bench`: SPEC §7's keys, then the project's own.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchReport {
+    /// Scene name.
+    pub scene: String,
+    /// Runs per colony.
+    pub runs: u64,
+    /// The grid optimum's length.
+    pub optimum: f64,
+    /// SPEC §7 STATS of each colony.
+    pub algorithms: Colonies<Summary>,
+    /// Time of the optimum (fastest of five, ms).
+    pub optimum_time_ms: f64,
+    /// Grid build time (ms).
+    pub grid_build_ms: f64,
+    /// Colony arithmetic.
+    pub kernel: &'static str,
+    /// Improved-colony preset.
+    pub preset: &'static str,
+    /// Heuristic the grid holds.
+    pub heuristic: &'static str,
+    /// rayon worker threads.
+    pub threads: usize,
+    /// Smoothed lengths beside the grid lengths.
+    pub smoothed: SmoothedBench,
+    /// Grid points and live points, for the text.
+    #[serde(skip)]
+    pub points: (u32, u32),
+    /// The Table-5 table, for the text.
+    #[serde(skip)]
+    pub table: Table,
+}
+
+/// `"smoothed"`: every run's path smoothed off the grid.
+#[derive(Clone, Debug, Serialize)]
+pub struct SmoothedBench {
+    /// Distinct candidate paths smoothed per colony run.
+    pub candidates: usize,
+    /// Per planner.
+    pub algorithms: SmoothedAlgorithms,
+}
+
+/// The planners' smoothed figures.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct SmoothedAlgorithms {
+    /// The improved colony.
+    pub improved: SmoothedStats,
+    /// The classic colony.
+    pub classic: SmoothedStats,
+    /// The optimum.
+    pub optimal: SmoothedOptimum,
+}
+
+/// Smoothed lengths of one colony's runs.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct SmoothedStats {
+    /// Mean length.
+    pub mean: f64,
+    /// Shortest.
+    pub min: f64,
+    /// Longest.
+    pub max: f64,
+    /// Population standard deviation.
+    pub std: f64,
+    /// Mean smoothing time (ms).
+    pub mean_smooth_ms: f64,
+    /// Mean time of planning plus smoothing (ms).
+    pub mean_total_ms: f64,
+}
+
+/// The optimum, smoothed.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct SmoothedOptimum {
+    /// Length.
+    pub length: f64,
+    /// Smoothing time (ms).
+    pub smooth_ms: f64,
+    /// Optimum plus smoothing (ms).
+    pub total_ms: f64,
 }
 
 /// Runs `bench`.
-pub fn run(a: &BenchArgs) -> Result<Report, CliError> {
+pub fn run(a: &BenchArgs) -> Result<Finished<BenchReport>, CliError> {
+    let outputs: Vec<(&str, &Path)> = [("--csv", &a.csv), ("--markdown", &a.markdown)]
+        .into_iter()
+        .filter_map(|(what, p)| p.as_deref().map(|p| (what, p)))
+        .collect();
+    for (_, path) in &outputs {
+        files::check_output_file(path)?;
+    }
+    files::check_distinct(&outputs, &[("the scene file", &a.scene)])?;
     let mut file = SceneFile::load(&a.scene)?;
     a.colony.apply(&mut file);
     let heuristic = a.colony.heuristic_for(&file);
     let p = Prepared::new(file, heuristic)?;
+    let configs = [Algorithm::Improved, Algorithm::Classic].map(|m| config_for(&p.file, m));
+    limits::check_colony_work(&p, &configs, a.runs, "--runs")?;
     let (optimal, optimal_smoothed) = timed_optimum(&p)?;
-    let bar = progress(a, 2 * a.runs);
-    let mut rows = Vec::new();
-    let mut smoothed_rows = Vec::new();
+    let bar = a.common.mode().progress(2 * a.runs, "runs");
+    let mut grid = Vec::new();
+    let mut smoothed = Vec::new();
     for method in [Algorithm::Improved, Algorithm::Classic] {
-        let outcomes = batch(&p, method, a, &bar)?;
-        let runs: Vec<(f64, f64)> = outcomes.iter().map(|(o, _)| (o.length, o.millis)).collect();
-        let summary =
-            Summary::of(&runs, optimal.length).ok_or_else(|| CliError::internal("no runs"))?;
-        rows.push((method, summary));
-        let smooth: Vec<(f64, f64)> = outcomes.iter().map(|(_, s)| (s.length, s.millis)).collect();
-        let total = outcomes
+        let figures = batch(&p, method, a, &bar)?;
+        let runs: Vec<(f64, f64)> = figures.iter().map(|f| (f.length, f.millis)).collect();
+        let no_runs = || CliError::internal("no runs");
+        grid.push(Summary::of(&runs, optimal.length).ok_or_else(no_runs)?);
+        let smooth: Vec<(f64, f64)> = figures
             .iter()
-            .map(|(o, s)| o.millis + s.millis)
+            .map(|f| (f.smoothed, f.smooth_millis))
+            .collect();
+        let total = figures
+            .iter()
+            .map(|f| f.millis + f.smooth_millis)
             .sum::<f64>()
-            / outcomes.len().max(1) as f64;
-        let summary = Summary::of(&smooth, optimal_smoothed.length)
-            .ok_or_else(|| CliError::internal("no runs"))?;
-        smoothed_rows.push((method, summary, total));
+            / figures.len().max(1) as f64;
+        let s = Summary::of(&smooth, optimal_smoothed.length).ok_or_else(no_runs)?;
+        smoothed.push(SmoothedStats {
+            mean: s.mean,
+            min: s.min,
+            max: s.max,
+            std: s.std,
+            mean_smooth_ms: s.mean_time_ms,
+            mean_total_ms: total,
+        });
     }
     bar.finish_and_clear();
+    let rows = [
+        (Algorithm::Improved, grid[0]),
+        (Algorithm::Classic, grid[1]),
+    ];
     let table = bench_table(&rows, &optimal);
-    for (file, body) in [(&a.csv, table.csv()), (&a.markdown, table.markdown())] {
-        if let Some(file) = file {
-            std::fs::write(file, body)
-                .map_err(|e| CliError::input(format!("{}: cannot write: {e}", file.display())))?;
-        }
+    let mut files = Outputs::new();
+    if let Some(csv) = &a.csv {
+        files.add(csv.clone(), table.csv().into_bytes());
     }
-    let mut r = report(a, &p, &optimal, &rows);
-    add_smoothed(&mut r, &optimal, &optimal_smoothed, &smoothed_rows);
-    Ok(r)
+    if let Some(md) = &a.markdown {
+        files.add(md.clone(), table.markdown().into_bytes());
+    }
+    let report = BenchReport {
+        scene: p.file.name.clone(),
+        runs: a.runs,
+        optimum: optimal.length,
+        algorithms: Colonies {
+            improved: grid[0],
+            classic: grid[1],
+        },
+        optimum_time_ms: optimal.millis,
+        grid_build_ms: p.build_ms,
+        kernel: a.colony.kernel.name(),
+        preset: p.file.preset.name(),
+        heuristic: p.heuristic.name(),
+        threads: rayon::current_num_threads(),
+        smoothed: SmoothedBench {
+            candidates: crate::planner::SMOOTH_CANDIDATES,
+            algorithms: SmoothedAlgorithms {
+                improved: smoothed[0],
+                classic: smoothed[1],
+                optimal: SmoothedOptimum {
+                    length: optimal_smoothed.length,
+                    smooth_ms: optimal_smoothed.millis,
+                    total_ms: optimal.millis + optimal_smoothed.millis,
+                },
+            },
+        },
+        points: (p.stats.points, p.stats.live),
+        table,
+    };
+    Ok(Finished { report, files })
 }
 
 /// The Table-5 table: one row per colony, then the optimum (deterministic: one length, no
@@ -111,77 +256,51 @@ pub fn bench_table(rows: &[(Algorithm, Summary)], opt: &Outcome) -> Table {
     table
 }
 
-/// Smoothed lengths beside the grid lengths: the `"smoothed"` key and a second table.
-fn add_smoothed(
-    r: &mut Report,
-    opt: &Outcome,
-    opt_s: &SmoothOutcome,
-    rows: &[(Algorithm, Summary, f64)],
-) {
-    let mut algorithms = serde_json::Map::new();
-    for (m, s, total) in rows {
-        algorithms.insert(
-            m.name().to_string(),
-            json!({
-                "mean": s.mean,
-                "min": s.min,
-                "max": s.max,
-                "std": s.std,
-                "mean_smooth_ms": s.mean_time_ms,
-                "mean_total_ms": total,
-            }),
-        );
-    }
-    algorithms.insert(
-        "optimal".to_string(),
-        json!({
-            "length": opt_s.length,
-            "smooth_ms": opt_s.millis,
-            "total_ms": opt.millis + opt_s.millis,
-        }),
-    );
-    if let Some(obj) = r.json.as_object_mut() {
-        obj.insert(
-            "smoothed".into(),
-            json!({ "candidates": crate::planner::SMOOTH_CANDIDATES, "algorithms": algorithms }),
-        );
-    }
-    let t = &mut r.text;
-    let _ = writeln!(t);
-    let _ = writeln!(
-        t,
-        "smoothed off the grid (colonies: best of the {} shortest distinct paths of each run)",
-        crate::planner::SMOOTH_CANDIDATES
-    );
-    let _ = writeln!(
-        t,
-        "{:<10} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9}",
-        "algorithm", "mean", "best", "worst", "std", "ms/smooth", "ms/total"
-    );
-    for (m, s, total) in rows {
+impl Report for BenchReport {
+    fn text(&self) -> String {
+        let mut t = String::new();
         let _ = writeln!(
             t,
-            "{:<10} {:>9.4} {:>9.4} {:>9.4} {:>8.4} {:>9.3} {:>9.3}",
-            m.name(),
-            s.mean,
-            s.min,
-            s.max,
-            s.std,
-            s.mean_time_ms,
-            total
+            "scene {}: {} points ({} live), {} grid built in {:.1} ms; {} runs per colony (seeds 1..={}), {} kernel, improved preset {}",
+            self.scene,
+            self.points.0,
+            self.points.1,
+            self.heuristic,
+            self.grid_build_ms,
+            self.runs,
+            self.runs,
+            self.kernel,
+            self.preset
         );
+        let _ = writeln!(t);
+        t.push_str(&self.table.text());
+        let _ = writeln!(t);
+        let _ = writeln!(
+            t,
+            "smoothed off the grid (colonies: best of the {} shortest distinct paths of each run)",
+            self.smoothed.candidates
+        );
+        let _ = writeln!(
+            t,
+            "{:<10} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9}",
+            "algorithm", "mean", "best", "worst", "std", "ms/smooth", "ms/total"
+        );
+        let s = &self.smoothed.algorithms;
+        for (name, s) in [("improved", &s.improved), ("classic", &s.classic)] {
+            let _ = writeln!(
+                t,
+                "{:<10} {:>9.4} {:>9.4} {:>9.4} {:>8.4} {:>9.3} {:>9.3}",
+                name, s.mean, s.min, s.max, s.std, s.mean_smooth_ms, s.mean_total_ms
+            );
+        }
+        let o = &s.optimal;
+        let _ = writeln!(
+            t,
+            "{:<10} {:>9.4} {:>9} {:>9} {:>8} {:>9.3} {:>9.3}",
+            "optimum", o.length, "-", "-", "-", o.smooth_ms, o.total_ms
+        );
+        t
     }
-    let _ = writeln!(
-        t,
-        "{:<10} {:>9.4} {:>9} {:>9} {:>8} {:>9.3} {:>9.3}",
-        "optimum",
-        opt_s.length,
-        "-",
-        "-",
-        "-",
-        opt_s.millis,
-        opt.millis + opt_s.millis
-    );
 }
 
 /// The optimum and its smoothed path, each timed over a few repetitions (both are fast
@@ -207,7 +326,7 @@ fn batch(
     method: Algorithm,
     a: &BenchArgs,
     bar: &ProgressBar,
-) -> Result<Vec<(Outcome, SmoothOutcome)>, CliError> {
+) -> Result<Vec<RunFigures>, CliError> {
     let config = config_for(&p.file, method);
     (1..=a.runs)
         .into_par_iter()
@@ -218,57 +337,14 @@ fn batch(
                 kernel: a.colony.kernel,
                 seed,
             };
-            let out = run_smoothed(p, &req);
+            let out = run_smoothed(p, &req).map(|(o, s)| RunFigures {
+                length: o.length,
+                millis: o.millis,
+                smoothed: s.length,
+                smooth_millis: s.millis,
+            });
             bar.inc(1);
             out
         })
         .collect()
-}
-
-fn progress(a: &BenchArgs, total: u64) -> ProgressBar {
-    if a.common.quiet {
-        return ProgressBar::hidden();
-    }
-    // indicatif draws only when stderr is a terminal.
-    let bar = ProgressBar::new(total);
-    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} runs {elapsed}") {
-        bar.set_style(style);
-    }
-    bar
-}
-
-fn report(a: &BenchArgs, p: &Prepared, opt: &Outcome, rows: &[(Algorithm, Summary)]) -> Report {
-    let mut algorithms = serde_json::Map::new();
-    for (m, s) in rows {
-        algorithms.insert(m.name().to_string(), s.json());
-    }
-    let json = json!({
-        "scene": p.file.name,
-        "runs": a.runs,
-        "optimum": opt.length,
-        "algorithms": algorithms,
-        "optimum_time_ms": opt.millis,
-        "grid_build_ms": p.build_ms,
-        "kernel": a.colony.kernel.name(),
-        "preset": p.file.preset.name(),
-        "heuristic": p.heuristic.name(),
-        "threads": rayon::current_num_threads(),
-    });
-    let mut t = String::new();
-    let _ = writeln!(
-        t,
-        "scene {}: {} points ({} live), {} grid built in {:.1} ms; {} runs per colony (seeds 1..={}), {} kernel, improved preset {}",
-        p.file.name,
-        p.stats.points,
-        p.stats.live,
-        p.heuristic.name(),
-        p.build_ms,
-        a.runs,
-        a.runs,
-        a.colony.kernel.name(),
-        p.file.preset.name()
-    );
-    let _ = writeln!(t);
-    t.push_str(&bench_table(rows, opt).text());
-    Report { json, text: t }
 }

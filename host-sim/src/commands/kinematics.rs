@@ -5,11 +5,13 @@ use std::path::PathBuf;
 
 use clap::Args;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
-use serde_json::json;
+use serde::Serialize;
 use spacearm_core::kinematics::{BasePose, JOINTS, JointVector, KinematicState};
 
 use super::{parse_list, pretty, rows};
+use crate::error::CliError;
 use crate::model_file::load_model;
+use crate::output::{Finished, Report};
 
 /// Arguments of `host-sim kinematics`.
 #[derive(Args, Debug, Clone)]
@@ -59,19 +61,59 @@ pub fn parse_base_pose(pos: &str, quat: &str) -> Result<BasePose<f64>, String> {
     })
 }
 
-/// The state as the JSON value of SPEC section 7.
-pub fn kinematics_json(s: &KinematicState<f64>) -> serde_json::Value {
-    let r = &s.fk.end_effector.position;
-    json!({
-        "r_e": [r.x, r.y, r.z],
-        "R_e": rows(&s.fk.end_effector.rotation),
-        "Jm": rows(&s.jm),
-        "Jb": rows(&s.jb),
-        "Hb": rows(&s.hb),
-        "Hbm": rows(&s.hbm),
-        "Jstar": rows(&s.jstar),
-        "base_twist_per_qdot": rows(&s.base_twist_per_qdot),
-    })
+/// The report of `kinematics`: the state in the schema of SPEC §7 (f64, inertial frame,
+/// matrices as lists of rows).
+#[derive(Clone, Debug, Serialize)]
+pub struct KinematicsReport {
+    /// End-effector position (m).
+    pub r_e: [f64; 3],
+    /// End-effector rotation.
+    #[serde(rename = "R_e")]
+    pub r_e_rotation: Vec<Vec<f64>>,
+    /// Fixed-base Jacobian, [v; w].
+    #[serde(rename = "Jm")]
+    pub jm: Vec<Vec<f64>>,
+    /// Jb.
+    #[serde(rename = "Jb")]
+    pub jb: Vec<Vec<f64>>,
+    /// Hb.
+    #[serde(rename = "Hb")]
+    pub hb: Vec<Vec<f64>>,
+    /// Hbm.
+    #[serde(rename = "Hbm")]
+    pub hbm: Vec<Vec<f64>>,
+    /// The Generalized Jacobian J*.
+    #[serde(rename = "Jstar")]
+    pub jstar: Vec<Vec<f64>>,
+    /// Base twist per joint rate, −Hb⁻¹·Hbm.
+    pub base_twist_per_qdot: Vec<Vec<f64>>,
+    /// The readable text.
+    #[serde(skip)]
+    pub text: String,
+}
+
+impl KinematicsReport {
+    /// The report of one state; `name` and `q` label the text.
+    pub fn of(s: &KinematicState<f64>, name: &str, q: &JointVector<f64>) -> KinematicsReport {
+        let r = &s.fk.end_effector.position;
+        KinematicsReport {
+            r_e: [r.x, r.y, r.z],
+            r_e_rotation: rows(&s.fk.end_effector.rotation),
+            jm: rows(&s.jm),
+            jb: rows(&s.jb),
+            hb: rows(&s.hb),
+            hbm: rows(&s.hbm),
+            jstar: rows(&s.jstar),
+            base_twist_per_qdot: rows(&s.base_twist_per_qdot),
+            text: kinematics_text(s, name, q),
+        }
+    }
+}
+
+impl Report for KinematicsReport {
+    fn text(&self) -> String {
+        self.text.clone()
+    }
 }
 
 fn kinematics_text(s: &KinematicState<f64>, name: &str, q: &JointVector<f64>) -> String {
@@ -95,15 +137,14 @@ fn kinematics_text(s: &KinematicState<f64>, name: &str, q: &JointVector<f64>) ->
     out + &parts.join("\n")
 }
 
-/// Runs `host-sim kinematics`: stdout text, or a one-line error.
-pub fn run(args: &KinematicsArgs) -> Result<String, String> {
-    let q = JointVector::from(parse_list::<JOINTS>(&args.q, "q")?);
-    let base = parse_base_pose(&args.base_pos, &args.base_quat)?;
-    let m = load_model(args.model.as_deref())?;
-    let state = m.model.evaluate(&base, &q).map_err(|e| e.to_string())?;
-    if args.common.json {
-        Ok(kinematics_json(&state).to_string())
-    } else {
-        Ok(kinematics_text(&state, &m.name, &q))
-    }
+/// Runs `host-sim kinematics`.
+pub fn run(args: &KinematicsArgs) -> Result<Finished<KinematicsReport>, CliError> {
+    let q = JointVector::from(parse_list::<JOINTS>(&args.q, "q").map_err(CliError::input)?);
+    let base = parse_base_pose(&args.base_pos, &args.base_quat).map_err(CliError::input)?;
+    let m = load_model(args.model.as_deref()).map_err(CliError::input)?;
+    let state = m
+        .model
+        .evaluate(&base, &q)
+        .map_err(|e| CliError::input(format!("{}: at this state: {e}", m.source)))?;
+    Ok(Finished::report(KinematicsReport::of(&state, &m.name, &q)))
 }

@@ -1,5 +1,7 @@
-//! One module per subcommand: its arguments and its work. Commands return a
-//! [`crate::output::Report`] (or, for the kinematics commands, their finished text).
+//! One module per subcommand: its arguments, its work and its report. Every command returns
+//! a [`crate::output::Finished`] report (a type deriving `Serialize`, which is its `--json`
+//! object, and its text) with the files it wants written; [`crate::output::finish`] does the
+//! rest.
 
 pub mod bench;
 pub mod kinematics;
@@ -8,8 +10,6 @@ pub mod plan;
 pub mod plot;
 pub mod track;
 pub mod verify;
-
-use std::process::ExitCode;
 
 use crate::choice::parser;
 use spacearm_core::params::{Heuristic, KernelKind, Preset};
@@ -45,14 +45,6 @@ impl ColonyFlags {
 }
 
 use nalgebra::SMatrix;
-
-/// Prints a command's result and turns it into the exit code of SPEC section 7: output on
-/// stdout and 0, or a one-line reason on stderr (plus `{"error": ...}` on stdout under
-/// `--json`) and 2.
-pub fn emit(json: bool, result: Result<String, String>) -> ExitCode {
-    let mode = crate::output::Mode { json, quiet: false };
-    crate::output::finish_text(mode, result.map_err(crate::error::CliError::input))
-}
 
 /// A matrix as a list of rows, the JSON form of SPEC section 7.
 pub fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {

@@ -3,10 +3,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use serde_json::json;
+use serde::Serialize;
 
 use super::{pretty, rows};
+use crate::error::CliError;
 use crate::model_file::{LoadedModel, load_model};
+use crate::output::{Finished, Report};
 
 /// Arguments of `host-sim model`.
 #[derive(Args, Debug, Clone)]
@@ -19,27 +21,131 @@ pub struct ModelArgs {
     pub common: crate::cli::CommonFlags,
 }
 
-/// The model as the JSON value of SPEC section 7 (plus `joint_limits`).
-pub fn model_json(m: &LoadedModel) -> serde_json::Value {
-    let p = m.model.params();
-    let v3 = |v: &nalgebra::Vector3<f64>| vec![v.x, v.y, v.z];
-    json!({
-        "dh": p.dh.iter().map(|r| json!({
-            "alpha": r.alpha, "a": r.a, "d": r.d, "theta_offset": r.theta_offset,
-        })).collect::<Vec<_>>(),
-        "base_to_joint1": {
-            "position": v3(&p.base_to_joint1.position),
-            "rotation": rows(&p.base_to_joint1.rotation),
-        },
-        "base": { "mass": p.base.mass, "inertia": rows(&p.base.inertia) },
-        "links": p.links.iter().map(|l| json!({
-            "mass": l.mass, "com": v3(&l.com), "inertia": rows(&l.inertia),
-        })).collect::<Vec<_>>(),
-        "tool": v3(&p.tool),
-        "joint_limits": p.limits.iter().map(|l| json!({
-            "lower": l.lower, "upper": l.upper,
-        })).collect::<Vec<_>>(),
-    })
+/// The report of `model`: the robot model in the schema of SPEC §7 (plus `joint_limits`).
+#[derive(Clone, Debug, Serialize)]
+pub struct ModelReport {
+    /// Modified-DH rows, joint 1 first.
+    pub dh: Vec<DhJson>,
+    /// Pose of arm frame 0 in the base frame.
+    pub base_to_joint1: MountJson,
+    /// Base mass properties.
+    pub base: BaseJson,
+    /// Link mass properties, link 1 first.
+    pub links: Vec<LinkJson>,
+    /// End-effector point in link frame 7 (m).
+    pub tool: [f64; 3],
+    /// Joint limits (rad), joint 1 first.
+    pub joint_limits: Vec<LimitJson>,
+    /// The model, for the text.
+    #[serde(skip)]
+    pub loaded: LoadedModel,
+}
+
+/// One modified-DH row (rad, m).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct DhJson {
+    /// alpha_{i-1}.
+    pub alpha: f64,
+    /// a_{i-1}.
+    pub a: f64,
+    /// d_i.
+    pub d: f64,
+    /// theta offset.
+    pub theta_offset: f64,
+}
+
+/// The mount pose.
+#[derive(Clone, Debug, Serialize)]
+pub struct MountJson {
+    /// Position (m).
+    pub position: [f64; 3],
+    /// Rotation, as rows.
+    pub rotation: Vec<Vec<f64>>,
+}
+
+/// Base mass properties.
+#[derive(Clone, Debug, Serialize)]
+pub struct BaseJson {
+    /// kg.
+    pub mass: f64,
+    /// About the base CoM, base frame (kg·m²), as rows.
+    pub inertia: Vec<Vec<f64>>,
+}
+
+/// Link mass properties.
+#[derive(Clone, Debug, Serialize)]
+pub struct LinkJson {
+    /// kg.
+    pub mass: f64,
+    /// CoM in link frame i (m).
+    pub com: [f64; 3],
+    /// About the link CoM, link frame i (kg·m²), as rows.
+    pub inertia: Vec<Vec<f64>>,
+}
+
+/// A joint's travel (rad).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct LimitJson {
+    /// Lowest angle.
+    pub lower: f64,
+    /// Highest angle.
+    pub upper: f64,
+}
+
+fn v3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+impl ModelReport {
+    /// The report of a loaded model.
+    pub fn of(m: &LoadedModel) -> ModelReport {
+        let p = m.model.params();
+        ModelReport {
+            dh: p
+                .dh
+                .iter()
+                .map(|r| DhJson {
+                    alpha: r.alpha,
+                    a: r.a,
+                    d: r.d,
+                    theta_offset: r.theta_offset,
+                })
+                .collect(),
+            base_to_joint1: MountJson {
+                position: v3(&p.base_to_joint1.position),
+                rotation: rows(&p.base_to_joint1.rotation),
+            },
+            base: BaseJson {
+                mass: p.base.mass,
+                inertia: rows(&p.base.inertia),
+            },
+            links: p
+                .links
+                .iter()
+                .map(|l| LinkJson {
+                    mass: l.mass,
+                    com: v3(&l.com),
+                    inertia: rows(&l.inertia),
+                })
+                .collect(),
+            tool: v3(&p.tool),
+            joint_limits: p
+                .limits
+                .iter()
+                .map(|l| LimitJson {
+                    lower: l.lower,
+                    upper: l.upper,
+                })
+                .collect(),
+            loaded: m.clone(),
+        }
+    }
+}
+
+impl Report for ModelReport {
+    fn text(&self) -> String {
+        model_text(&self.loaded)
+    }
 }
 
 fn model_text(m: &LoadedModel) -> String {
@@ -98,12 +204,8 @@ fn model_text(m: &LoadedModel) -> String {
     s
 }
 
-/// Runs `host-sim model`: stdout text, or a one-line error.
-pub fn run(args: &ModelArgs) -> Result<String, String> {
-    let m = load_model(args.model.as_deref())?;
-    if args.common.json {
-        Ok(model_json(&m).to_string())
-    } else {
-        Ok(model_text(&m))
-    }
+/// Runs `host-sim model`.
+pub fn run(args: &ModelArgs) -> Result<Finished<ModelReport>, CliError> {
+    let m = load_model(args.model.as_deref()).map_err(CliError::input)?;
+    Ok(Finished::report(ModelReport::of(&m)))
 }

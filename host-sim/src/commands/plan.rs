@@ -4,10 +4,10 @@ use super::ColonyFlags;
 use crate::choice::parser;
 use crate::cli::CommonFlags;
 use crate::error::CliError;
-use crate::output::{Mode, Report, points_json};
+use crate::output::{Finished, Report};
 use crate::planner::{Prepared, Request, config_for, path_is_valid, run as run_plan, run_smoothed};
 use crate::scene_file::SceneFile;
-use serde_json::json;
+use serde::Serialize;
 use spacearm_core::params::Algorithm;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -34,15 +34,67 @@ pub struct PlanArgs {
     pub common: CommonFlags,
 }
 
-impl PlanArgs {
-    /// Output mode.
-    pub fn mode(&self) -> Mode {
-        self.common.mode()
-    }
+/// The report of `plan`: the SPEC §7 keys first, then the project's own.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlanReport {
+    /// Scene name.
+    pub scene: String,
+    /// Planner.
+    pub algorithm: &'static str,
+    /// Seed.
+    pub seed: u64,
+    /// World points, start first, goal last.
+    pub path: Vec<[f64; 3]>,
+    /// Exact length.
+    pub length: f64,
+    /// The independent validity check ([`path_is_valid`]).
+    pub valid: bool,
+    /// Iteration of the best path (0 for the optimum).
+    pub best_iteration: u32,
+    /// Best length after each iteration (empty for the optimum).
+    pub history: Vec<f64>,
+    /// SPEC §5 hash, 16 hex digits.
+    pub hash: String,
+    /// Colony arithmetic (`f64` for the optimum).
+    pub kernel: &'static str,
+    /// Improved-colony preset (`-` for the other planners).
+    pub preset: &'static str,
+    /// Heuristic the grid holds.
+    pub heuristic: &'static str,
+    /// Grid points.
+    pub grid_points: u32,
+    /// Live grid points.
+    pub live_points: u32,
+    /// Wall time of the run (ms).
+    pub elapsed_ms: f64,
+    /// `--smooth`: the smoothed path.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub smoothed: Option<SmoothedKeys>,
+    /// Grid dimensions, for the text.
+    #[serde(skip)]
+    pub dims: [u32; 3],
+    /// What the algorithm line of the text says in brackets.
+    #[serde(skip)]
+    pub detail: String,
+}
+
+/// The keys `plan --smooth` adds.
+#[derive(Clone, Debug, Serialize)]
+pub struct SmoothedKeys {
+    /// Smoothed world waypoints (SPEC §7).
+    pub smoothed_path: Vec<[f64; 3]>,
+    /// Their length (SPEC §7).
+    pub smoothed_length: f64,
+    /// Distinct candidate paths smoothed.
+    pub smoothed_candidates: usize,
+    /// Grid-length rank of the candidate the result came from (0 = shortest).
+    pub smoothed_from_rank: usize,
+    /// Wall time of the smoothing (ms).
+    pub smooth_ms: f64,
 }
 
 /// Runs `plan`.
-pub fn run(a: &PlanArgs) -> Result<Report, CliError> {
+pub fn run(a: &PlanArgs) -> Result<Finished<PlanReport>, CliError> {
     let mut file = SceneFile::load(&a.scene)?;
     a.colony.apply(&mut file);
     let seed = a.seed.unwrap_or(file.seed);
@@ -60,40 +112,7 @@ pub fn run(a: &PlanArgs) -> Result<Report, CliError> {
     } else {
         (run_plan(&prepared, &req)?, None)
     };
-    let valid = path_is_valid(&prepared, &out);
     let is_colony = a.algorithm != Algorithm::Optimal;
-    let mut json = json!({
-        "scene": prepared.file.name,
-        "algorithm": a.algorithm.name(),
-        "seed": seed,
-        "path": points_json(&out.world),
-        "length": out.length,
-        "valid": valid,
-        "best_iteration": out.best_iteration,
-        "history": out.history,
-        "hash": out.hash_hex(),
-        "kernel": if is_colony { a.colony.kernel.name() } else { "f64" },
-        "preset": if a.algorithm == Algorithm::Improved { prepared.file.preset.name() } else { "-" },
-        "heuristic": prepared.heuristic.name(),
-        "grid_points": prepared.stats.points,
-        "live_points": prepared.stats.live,
-        "elapsed_ms": out.millis,
-    });
-    if let (Some(s), Some(obj)) = (&smoothed, json.as_object_mut()) {
-        obj.insert("smoothed_path".into(), points_json(&s.world));
-        obj.insert("smoothed_length".into(), json!(s.length));
-        obj.insert("smoothed_candidates".into(), json!(s.candidates));
-        obj.insert("smoothed_from_rank".into(), json!(s.rank));
-        obj.insert("smooth_ms".into(), json!(s.millis));
-    }
-    let mut text = String::new();
-    let s = &prepared.stats;
-    let dims = prepared.grid.frame().map_or([0; 3], |f| f.dims());
-    let _ = writeln!(
-        text,
-        "scene      {} ({} planes x {} x {} = {} points, {} live)",
-        prepared.file.name, dims[0], dims[1], dims[2], s.points, s.live
-    );
     let detail = match a.algorithm {
         Algorithm::Improved => format!(
             "preset {}, {} heuristic, {} kernel, seed {seed}",
@@ -104,42 +123,86 @@ pub fn run(a: &PlanArgs) -> Result<Report, CliError> {
         Algorithm::Classic => format!("{} kernel, seed {seed}", a.colony.kernel.name()),
         Algorithm::Optimal => "dynamic programming".to_string(),
     };
-    let _ = writeln!(text, "algorithm  {} ({detail})", a.algorithm.name());
-    let _ = writeln!(text, "length     {:.4}", out.length);
-    if is_colony {
+    Ok(Finished::report(PlanReport {
+        scene: prepared.file.name.clone(),
+        algorithm: a.algorithm.name(),
+        seed,
+        valid: path_is_valid(&prepared, &out),
+        length: out.length,
+        best_iteration: out.best_iteration,
+        hash: out.hash_hex(),
+        kernel: if is_colony {
+            a.colony.kernel.name()
+        } else {
+            "f64"
+        },
+        preset: if a.algorithm == Algorithm::Improved {
+            prepared.file.preset.name()
+        } else {
+            "-"
+        },
+        heuristic: prepared.heuristic.name(),
+        grid_points: prepared.stats.points,
+        live_points: prepared.stats.live,
+        elapsed_ms: out.millis,
+        smoothed: smoothed.map(|s| SmoothedKeys {
+            smoothed_path: s.world,
+            smoothed_length: s.length,
+            smoothed_candidates: s.candidates,
+            smoothed_from_rank: s.rank,
+            smooth_ms: s.millis,
+        }),
+        dims: prepared.grid.frame().map_or([0; 3], |f| f.dims()),
+        detail,
+        path: out.world,
+        history: out.history,
+    }))
+}
+
+impl Report for PlanReport {
+    fn text(&self) -> String {
+        let mut text = String::new();
+        let d = self.dims;
         let _ = writeln!(
             text,
-            "best found in iteration {} of {}",
-            out.best_iteration + 1,
-            out.history.len()
+            "scene      {} ({} planes x {} x {} = {} points, {} live)",
+            self.scene, d[0], d[1], d[2], self.grid_points, self.live_points
         );
+        let _ = writeln!(text, "algorithm  {} ({})", self.algorithm, self.detail);
+        let _ = writeln!(text, "length     {:.4}", self.length);
+        if self.algorithm != Algorithm::Optimal.name() {
+            let _ = writeln!(
+                text,
+                "best found in iteration {} of {}",
+                self.best_iteration + 1,
+                self.history.len()
+            );
+        }
+        let _ = writeln!(text, "valid      {}", self.valid);
+        let _ = writeln!(text, "hash       {}", self.hash);
+        let _ = writeln!(text, "path       {}", points_text(&self.path));
+        if let Some(s) = &self.smoothed {
+            let _ = writeln!(
+                text,
+                "smoothed   {:.4} ({} waypoints; best of {} distinct paths, from rank {}; {:.3} ms)",
+                s.smoothed_length,
+                s.smoothed_path.len(),
+                s.smoothed_candidates,
+                s.smoothed_from_rank + 1,
+                s.smooth_ms
+            );
+            let _ = writeln!(text, "smoothed   {}", points_text(&s.smoothed_path));
+        }
+        text
     }
-    let _ = writeln!(text, "valid      {valid}");
-    let _ = writeln!(text, "hash       {}", out.hash_hex());
-    let pts: Vec<String> = out
-        .world
+}
+
+fn points_text(points: &[[f64; 3]]) -> String {
+    let pts: Vec<String> = points
         .iter()
         .map(|p| format!("({}, {}, {})", fmt_num(p[0]), fmt_num(p[1]), fmt_num(p[2])))
         .collect();
-    let _ = writeln!(text, "path       {}", pts.join(" -> "));
-    if let Some(s) = &smoothed {
-        let _ = writeln!(
-            text,
-            "smoothed   {:.4} ({} waypoints; best of {} distinct paths, from rank {}; {:.3} ms)",
-            s.length,
-            s.world.len(),
-            s.candidates,
-            s.rank + 1,
-            s.millis
-        );
-        let pts: Vec<String> = s
-            .world
-            .iter()
-            .map(|p| format!("({}, {}, {})", fmt_num(p[0]), fmt_num(p[1]), fmt_num(p[2])))
-            .collect();
-        let _ = writeln!(text, "smoothed   {}", pts.join(" -> "));
-    }
-    Ok(Report { json, text })
+    pts.join(" -> ")
 }
 
 /// Short, exact-looking coordinates: integers without decimals, others to 4 places.

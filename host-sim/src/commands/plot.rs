@@ -21,21 +21,23 @@ use super::ColonyFlags;
 use crate::choice::{Selection, selection};
 use crate::cli::CommonFlags;
 use crate::error::CliError;
-use crate::output::{Mode, Report};
+use crate::files::{self, Outputs};
+use crate::limits;
+use crate::output::{Finished, Report};
 use crate::planner::{
     Outcome, Prepared, Request, SmoothOutcome, config_for, path_is_valid, run as run_plan,
     run_smoothed,
 };
-use crate::plot::convergence::{ConvergenceFigure, Curve};
+use crate::plot::convergence::{ConvergenceFigure, CurveSum};
 use crate::plot::scene::{PathLine, SceneFigure, hull_edges};
 use crate::plot::{self, CLASSIC, Figure, IMPROVED, OPTIMAL, SMOOTHED};
 use crate::scene_file::SceneFile;
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use serde_json::json;
+use serde::Serialize;
 use spacearm_core::params::Algorithm;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// `--format` values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -76,13 +78,6 @@ pub struct PlotArgs {
     pub common: CommonFlags,
 }
 
-impl PlotArgs {
-    /// Output mode.
-    pub fn mode(&self) -> Mode {
-        self.common.mode()
-    }
-}
-
 fn color_of(m: Algorithm) -> plotters::style::RGBColor {
     match m {
         Algorithm::Improved => IMPROVED,
@@ -91,8 +86,92 @@ fn color_of(m: Algorithm) -> plotters::style::RGBColor {
     }
 }
 
+/// Seeds run in parallel at a time for the convergence figure; their histories are folded
+/// into the curves before the next chunk, so memory does not grow with `--runs`.
+const CHUNK: u64 = 64;
+
+/// The report of `plot`.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlotReport {
+    /// The files written, in order.
+    pub files: Vec<String>,
+    /// Scene name.
+    pub scene: String,
+    /// Seed of the drawn paths.
+    pub seed: u64,
+    /// Runs per colony of the convergence figure.
+    pub runs: u64,
+    /// The grid optimum's length.
+    pub optimum: f64,
+    /// The drawn paths, by planner, and the smoothed optimum.
+    pub paths: PlotPaths,
+    /// The convergence curves' final values, by colony.
+    pub convergence: BTreeMap<&'static str, ConvergenceEnd>,
+    /// The text's length lines, in drawing order.
+    #[serde(skip)]
+    pub lines: Vec<(&'static str, f64)>,
+}
+
+/// `"paths"` of the report.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlotPaths {
+    /// One entry per drawn planner, in drawing order.
+    #[serde(flatten)]
+    pub planners: BTreeMap<&'static str, DrawnPath>,
+    /// The optimum smoothed off the grid (when the optimum is drawn).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub smoothed: Option<SmoothedPath>,
+}
+
+/// A drawn path.
+#[derive(Clone, Debug, Serialize)]
+pub struct DrawnPath {
+    /// Length.
+    pub length: f64,
+    /// SPEC §5 hash.
+    pub hash: String,
+    /// The independent validity check.
+    pub valid: bool,
+}
+
+/// The smoothed optimum.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct SmoothedPath {
+    /// Length.
+    pub length: f64,
+    /// Waypoints.
+    pub waypoints: usize,
+}
+
+/// A convergence curve's last iteration.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ConvergenceEnd {
+    /// Iterations drawn.
+    pub iterations: usize,
+    /// Mean best length after the last iteration.
+    pub final_mean: Option<f64>,
+    /// Lowest.
+    pub final_min: Option<f64>,
+    /// Highest.
+    pub final_max: Option<f64>,
+}
+
+impl Report for PlotReport {
+    fn text(&self) -> String {
+        let mut text = String::new();
+        for (m, o) in &self.lines {
+            let _ = writeln!(text, "{m:<9} length {o:.4}");
+        }
+        for f in &self.files {
+            let _ = writeln!(text, "wrote {f}");
+        }
+        text
+    }
+}
+
 /// Runs `plot`.
-pub fn run(a: &PlotArgs) -> Result<Report, CliError> {
+pub fn run(a: &PlotArgs) -> Result<Finished<PlotReport>, CliError> {
+    files::check_output_dir(&a.out)?;
     let mut file = SceneFile::load(&a.scene)?;
     a.colony.apply(&mut file);
     let seed = a.seed.unwrap_or(file.seed);
@@ -104,6 +183,8 @@ pub fn run(a: &PlotArgs) -> Result<Report, CliError> {
         .copied()
         .filter(|m| *m != Algorithm::Optimal)
         .collect();
+    let configs: Vec<_> = colonies.iter().map(|&m| config_for(&p.file, m)).collect();
+    limits::check_colony_work(&p, &configs, a.runs + 1, "--runs")?;
     let optimum = run_plan(&p, &request(&p, Algorithm::Optimal, a, 0))?;
     // The optimum's path smoothed off the grid (issue 8), drawn with the optimum.
     let smoothed = if methods.contains(&Algorithm::Optimal) {
@@ -111,7 +192,10 @@ pub fn run(a: &PlotArgs) -> Result<Report, CliError> {
     } else {
         None
     };
-    let bar = progress(a, colonies.len() as u64 * a.runs);
+    let bar = a
+        .common
+        .mode()
+        .progress(colonies.len() as u64 * a.runs, "runs");
     let mut paths = Vec::new();
     for &m in &methods {
         let out = if m == Algorithm::Optimal {
@@ -123,44 +207,50 @@ pub fn run(a: &PlotArgs) -> Result<Report, CliError> {
     }
     let mut curves = Vec::new();
     for &m in &colonies {
-        let histories: Vec<Vec<f64>> = (1..=a.runs)
-            .into_par_iter()
-            .map(|s| {
-                let out = run_plan(&p, &request(&p, m, a, s));
-                bar.inc(1);
-                out.map(|o| o.history)
-            })
-            .collect::<Result<_, _>>()?;
-        curves.push((m, histories));
+        let mut sum = CurveSum::default();
+        for first in (1..=a.runs).step_by(CHUNK as usize) {
+            let last = (first + CHUNK - 1).min(a.runs);
+            let histories: Vec<Vec<f64>> = (first..=last)
+                .into_par_iter()
+                .map(|s| {
+                    let out = run_plan(&p, &request(&p, m, a, s));
+                    bar.inc(1);
+                    out.map(|o| o.history)
+                })
+                .collect::<Result<_, _>>()?;
+            histories.iter().for_each(|h| sum.add(h));
+        }
+        curves.push((m, sum));
     }
     bar.finish_and_clear();
 
     let name = &p.file.name;
     let stem = file_stem(name);
     let scene_fig = scene_figure(&p, seed, &paths, smoothed.as_ref());
-    let mut images: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut files = Outputs::new();
     add_images(
         a,
-        &mut images,
+        &mut files,
         &format!("{stem}-scene"),
         "scene figure",
         &scene_fig,
     )?;
-    let mut convergence = serde_json::Map::new();
+    let mut convergence = BTreeMap::new();
     if !curves.is_empty() {
         let mut drawn = Vec::new();
-        for (m, histories) in &curves {
+        for (m, sum) in &curves {
             let label = format!("{} (mean, min–max)", m.name());
-            let curve = Curve::of(label, color_of(*m), histories)
+            let curve = sum
+                .curve(label, color_of(*m))
                 .ok_or_else(|| CliError::internal(format!("{} runs have no history", m.name())))?;
             convergence.insert(
-                m.name().to_string(),
-                json!({
-                    "iterations": curve.mean.len(),
-                    "final_mean": curve.mean.last(),
-                    "final_min": curve.min.last(),
-                    "final_max": curve.max.last(),
-                }),
+                m.name(),
+                ConvergenceEnd {
+                    iterations: curve.mean.len(),
+                    final_mean: curve.mean.last().copied(),
+                    final_min: curve.min.last().copied(),
+                    final_max: curve.max.last().copied(),
+                },
             );
             drawn.push(curve);
         }
@@ -177,55 +267,42 @@ pub fn run(a: &PlotArgs) -> Result<Report, CliError> {
         };
         add_images(
             a,
-            &mut images,
+            &mut files,
             &format!("{stem}-convergence"),
             "convergence figure",
             &fig,
         )?;
     }
-
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| CliError::input(format!("{}: cannot create: {e}", a.out.display())))?;
-    let mut files = Vec::new();
-    for (file_name, bytes) in &images {
-        let path = a.out.join(file_name);
-        write(&path, bytes)?;
-        files.push(path.display().to_string());
-    }
-
-    let mut path_json = serde_json::Map::new();
-    for (m, o) in &paths {
-        path_json.insert(
-            m.name().to_string(),
-            json!({ "length": o.length, "hash": o.hash_hex(), "valid": path_is_valid(&p, o) }),
-        );
-    }
-    if let Some(s) = &smoothed {
-        path_json.insert(
-            "smoothed".to_string(),
-            json!({ "length": s.length, "waypoints": s.world.len() }),
-        );
-    }
-    let json = json!({
-        "files": files,
-        "scene": name,
-        "seed": seed,
-        "runs": a.runs,
-        "optimum": optimum.length,
-        "paths": path_json,
-        "convergence": convergence,
-    });
-    let mut text = String::new();
-    for (m, o) in &paths {
-        let _ = writeln!(text, "{:<9} length {:.4}", m.name(), o.length);
-    }
-    if let Some(s) = &smoothed {
-        let _ = writeln!(text, "{:<9} length {:.4}", "smoothed", s.length);
-    }
-    for f in &files {
-        let _ = writeln!(text, "wrote {f}");
-    }
-    Ok(Report { json, text })
+    let mut lines: Vec<(&'static str, f64)> =
+        paths.iter().map(|(m, o)| (m.name(), o.length)).collect();
+    lines.extend(smoothed.as_ref().map(|s| ("smoothed", s.length)));
+    let report = PlotReport {
+        files: files.paths().map(|f| f.display().to_string()).collect(),
+        scene: name.clone(),
+        seed,
+        runs: a.runs,
+        optimum: optimum.length,
+        paths: PlotPaths {
+            planners: paths
+                .iter()
+                .map(|(m, o)| {
+                    let drawn = DrawnPath {
+                        length: o.length,
+                        hash: o.hash_hex(),
+                        valid: path_is_valid(&p, o),
+                    };
+                    (m.name(), drawn)
+                })
+                .collect(),
+            smoothed: smoothed.as_ref().map(|s| SmoothedPath {
+                length: s.length,
+                waypoints: s.world.len(),
+            }),
+        },
+        convergence,
+        lines,
+    };
+    Ok(Finished { report, files })
 }
 
 fn request(p: &Prepared, method: Algorithm, a: &PlotArgs, seed: u64) -> Request {
@@ -279,16 +356,17 @@ fn scene_figure(
 
 fn add_images(
     a: &PlotArgs,
-    images: &mut Vec<(String, Vec<u8>)>,
+    files: &mut Outputs,
     stem: &str,
     what: &str,
     fig: &impl Figure,
 ) -> Result<(), CliError> {
     if a.format != ImageFormat::Png {
-        images.push((format!("{stem}.svg"), plot::svg(what, fig)?.into_bytes()));
+        let svg = plot::svg(what, fig)?.into_bytes();
+        files.add(a.out.join(format!("{stem}.svg")), svg);
     }
     if a.format != ImageFormat::Svg {
-        images.push((format!("{stem}.png"), plot::png(what, fig)?));
+        files.add(a.out.join(format!("{stem}.png")), plot::png(what, fig)?);
     }
     Ok(())
 }
@@ -306,23 +384,6 @@ pub(crate) fn file_stem(name: &str) -> String {
         })
         .collect();
     if s.is_empty() { "scene".to_string() } else { s }
-}
-
-fn write(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    std::fs::write(path, bytes)
-        .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))
-}
-
-fn progress(a: &PlotArgs, total: u64) -> ProgressBar {
-    if a.common.quiet || total == 0 {
-        return ProgressBar::hidden();
-    }
-    // indicatif draws only when stderr is a terminal.
-    let bar = ProgressBar::new(total);
-    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} runs {elapsed}") {
-        bar.set_style(style);
-    }
-    bar
 }
 
 #[cfg(test)]

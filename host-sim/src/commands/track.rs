@@ -11,11 +11,10 @@
 //! ```
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::PathBuf;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-use serde_json::json;
+use serde::Serialize;
 use spacearm_core::kinematics::{BasePose, JointVector, Model};
 use spacearm_core::tracking::{
     InitialConfig, Placement, ReachReport, Sample, Segment, TrackError, Tracker, TrackerConfig,
@@ -26,8 +25,10 @@ use crate::choice::parser;
 use crate::cli::CommonFlags;
 use crate::commands::plot::{ImageFormat, file_stem};
 use crate::error::CliError;
+use crate::files::{self, Outputs};
+use crate::limits::{MAX_TRACK_SAMPLES, MAX_TRACK_SUBSTEPS};
 use crate::model_file::load_model;
-use crate::output::{Mode, Report, points_json};
+use crate::output::{Finished, Report};
 use crate::planner::{Prepared, Request, config_for};
 use crate::plot::track::TrackFigure;
 use crate::scene_file::{SceneFile, Workspace};
@@ -89,13 +90,6 @@ pub struct TrackArgs {
     pub common: CommonFlags,
 }
 
-impl TrackArgs {
-    /// Output mode.
-    pub fn mode(&self) -> Mode {
-        self.common.mode()
-    }
-}
-
 /// Everything one tracking run produced.
 #[derive(Clone, Debug)]
 pub struct TrackRun {
@@ -117,8 +111,8 @@ pub struct TrackRun {
     pub summary: Summary,
 }
 
-/// The figures of the report.
-#[derive(Clone, Copy, Debug, Default)]
+/// The figures of the report; each field is a key of `track --json` (SPEC §7).
+#[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct Summary {
     /// Largest position error over every sample and the final state (m).
     pub max_position_error_m: f64,
@@ -133,6 +127,7 @@ pub struct Summary {
     /// Smallest joint-limit margin over the run (deg) and its joint.
     pub min_joint_limit_margin_deg: f64,
     /// Joint of the smallest margin (1..=7).
+    #[serde(rename = "min_joint_limit_margin_joint")]
     pub min_margin_joint: u8,
     /// Largest momentum residual relative to the momentum scale.
     pub max_momentum_residual: f64,
@@ -151,6 +146,7 @@ pub struct Summary {
     /// Samples with damping active.
     pub damped_samples: usize,
     /// Largest joint rate applied (rad/s).
+    #[serde(rename = "max_joint_rate_rad_s")]
     pub max_joint_rate: f64,
     /// Samples where the rate limiter scaled the rates.
     pub rate_limited_samples: usize,
@@ -175,12 +171,19 @@ fn system_com(model: &Model<f64>, base: &BasePose<f64>, q: &JointVector<f64>) ->
     sum / model.total_mass()
 }
 
+/// A tracking failure, said about what caused it: the placement about the scene's
+/// `[workspace]` line, a setting about the setting, and a failure of the run itself about the
+/// run (it depends on the scene's path and on the arm model together).
 fn core_error(scene: &SceneFile, e: &TrackError) -> CliError {
     match e {
-        TrackError::BeyondReach { .. } | TrackError::BadPlacement(_) => {
-            scene.workspace_error(&e.to_string())
-        }
-        _ => CliError::input(format!("{}: {e}", scene.path.display())),
+        TrackError::BeyondReach { .. }
+        | TrackError::BadPlacement(_)
+        | TrackError::NonFiniteWaypoint(_) => scene.workspace_error(&e.to_string()),
+        TrackError::BadConfig(_) => CliError::input(e.to_string()),
+        _ => CliError::input(format!(
+            "{}: tracking this scene's path with the arm model: {e}",
+            scene.path.display()
+        )),
     }
 }
 
@@ -208,6 +211,7 @@ pub fn track_path(
     let base0 = BasePose::identity();
     let reach = check_reach(model, &base0, &waypoints, reach_fraction)
         .map_err(|e| core_error(scene, &e))?;
+    check_samples(scene, &waypoints, config, hold)?;
     let start = *waypoints
         .first()
         .ok_or_else(|| CliError::internal("empty path"))?;
@@ -377,26 +381,175 @@ pub fn trajectory_csv(samples: &[Sample<f64>]) -> String {
     out
 }
 
-fn v3(v: &Vector3<f64>) -> Vec<f64> {
-    vec![v.x, v.y, v.z]
+fn v3(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
 }
 
-/// Runs `track`.
-pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
-    for (name, v) in [("speed", a.speed), ("dt", a.dt)] {
-        if !(v.is_finite() && v > 0.0) {
+/// The report of `track`: SPEC §7's keys (the [`Summary`], flattened, so that a new figure
+/// of the summary is a new key), then the run's setting and end state.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrackReport {
+    /// The summary figures.
+    #[serde(flatten)]
+    pub summary: Summary,
+    /// Scene name.
+    pub scene: String,
+    /// Planner whose path was tracked.
+    pub algorithm: &'static str,
+    /// Seed of the plan.
+    pub seed: u64,
+    /// Model name.
+    pub model: String,
+    /// Where the scene was placed.
+    pub workspace: WorkspaceJson,
+    /// Waypoints in the inertial frame (m).
+    pub waypoints: Vec<[f64; 3]>,
+    /// The reach check.
+    pub reach: ReachJson,
+    /// Initial joint angles (rad).
+    pub initial_q: [f64; 7],
+    /// Iterations of the initial solve.
+    pub initial_solve_iterations: u16,
+    /// Its position residual (m).
+    pub initial_solve_residual_m: f64,
+    /// Final joint angles (rad).
+    pub final_q: [f64; 7],
+    /// Final base position (m).
+    pub final_base_position: [f64; 3],
+    /// Final base attitude, w, x, y, z.
+    pub final_base_quaternion: [f64; 4],
+    /// Final end-effector position (m).
+    pub final_end_effector: [f64; 3],
+    /// Control period (s).
+    pub dt_s: f64,
+    /// Peak speed (m/s).
+    pub speed_m_s: f64,
+    /// Feedback gain (1/s).
+    pub gain_per_s: f64,
+    /// Length of the tracked path (m).
+    pub path_length_m: f64,
+    /// The plot files (with `--plot`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plots: Option<Vec<String>>,
+    /// The `--csv` file, for the text.
+    #[serde(skip)]
+    pub csv: Option<String>,
+}
+
+/// `"workspace"` of the report.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct WorkspaceJson {
+    /// Metres per scene unit.
+    pub scale: f64,
+    /// Inertial position of the scene origin (m).
+    pub origin: [f64; 3],
+    /// Scene to inertial rotation, rows.
+    pub rotation: [[f64; 3]; 3],
+    /// Whether the scene file has a `[workspace]` table.
+    pub explicit: bool,
+}
+
+/// `"reach"` of the report.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ReachJson {
+    /// Reach bound (m).
+    pub reach_m: f64,
+    /// Share of the bound a waypoint may use.
+    pub fraction: f64,
+    /// Farthest waypoint from the shoulder (m).
+    pub max_distance_m: f64,
+    /// Nearest (m).
+    pub min_distance_m: f64,
+}
+
+/// Checks the numeric options before anything runs: each must be in a range where the
+/// simulation means something (SPEC §6 units).
+fn check_options(a: &TrackArgs) -> Result<(), CliError> {
+    let ranges = [
+        ("speed", a.speed, MIN_POSITIVE, MAX_SPEED, " m/s"),
+        ("dt", a.dt, MIN_POSITIVE, MAX_DT, " s"),
+        ("hold", a.hold, 0.0, MAX_HOLD, " s"),
+        ("reach-fraction", a.reach_fraction, MIN_POSITIVE, 1.0, ""),
+    ];
+    for (name, v, lo, hi, unit) in ranges {
+        if !(v.is_finite() && v >= lo && v <= hi) {
+            let lo = if lo > 0.0 { "above 0" } else { "at least 0" };
             return Err(CliError::input(format!(
-                "--{name} must be finite and positive"
+                "--{name} must be {lo} and at most {hi}{unit}, got {v}"
             )));
         }
     }
-    if !(a.hold.is_finite() && a.hold >= 0.0 && a.hold <= 3600.0) {
-        return Err(CliError::input("--hold must be in [0, 3600] s"));
+    if a.substeps == 0 {
+        return Err(CliError::input("--substeps must be at least 1"));
+    }
+    Ok(())
+}
+
+/// Smallest positive value of a range "above 0" (the smallest normal `f64`: a subnormal
+/// period or speed is not a number the simulation can use).
+const MIN_POSITIVE: f64 = f64::MIN_POSITIVE;
+/// Largest `--speed` (m/s): far above what the joint-rate limits let the arm follow.
+const MAX_SPEED: f64 = 10.0;
+/// Largest `--dt` (s).
+const MAX_DT: f64 = 1.0;
+/// Largest `--hold` (s).
+const MAX_HOLD: f64 = 3600.0;
+
+/// Refuses a run of more control periods than [`MAX_TRACK_SAMPLES`] (or base integrations
+/// than [`MAX_TRACK_SUBSTEPS`]) before it starts: `--dt 1e-9` would otherwise run for hours
+/// and fill the memory with samples.
+fn check_samples(
+    scene: &SceneFile,
+    waypoints: &[Vector3<f64>],
+    config: &TrackerConfig<f64>,
+    hold: f64,
+) -> Result<(), CliError> {
+    let fail = |e: TrackError| core_error(scene, &e);
+    let mut total: u64 = 0;
+    for w in waypoints.windows(2) {
+        total += u64::from(
+            Segment::new(w[0], w[1], config.speed)
+                .map_err(fail)?
+                .steps(config.dt),
+        );
+    }
+    if let Some(goal) = waypoints.last() {
+        total += u64::from(Segment::hold(*goal, hold).map_err(fail)?.steps(config.dt));
+    }
+    if total > MAX_TRACK_SAMPLES {
+        return Err(CliError::input(format!(
+            "{}: tracking its path at {} m/s in periods of {} s with a {} s hold takes {total} \
+             control periods, more than the {MAX_TRACK_SAMPLES} allowed: raise --dt or --speed, \
+             or shorten --hold",
+            scene.path.display(),
+            config.speed,
+            config.dt,
+            hold
+        )));
+    }
+    let integrations = total.saturating_mul(u64::from(config.substeps));
+    if integrations > MAX_TRACK_SUBSTEPS {
+        return Err(CliError::input(format!(
+            "{}: {total} control periods of {} base sub-steps are {integrations} integrations, \
+             more than the {MAX_TRACK_SUBSTEPS} allowed: lower --substeps",
+            scene.path.display(),
+            config.substeps
+        )));
+    }
+    Ok(())
+}
+
+/// Runs `track`.
+pub fn run(a: &TrackArgs) -> Result<Finished<TrackReport>, CliError> {
+    check_options(a)?;
+    if let Some(csv) = &a.csv {
+        files::check_output_file(csv)?;
+        let mut inputs = vec![("the scene file", a.scene.as_path())];
+        inputs.extend(a.model.as_deref().map(|m| ("the model file", m)));
+        files::check_distinct(&[("--csv", csv)], &inputs)?;
     }
     if let Some(dir) = &a.plot {
-        // Before the run: a bad directory fails fast.
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::input(format!("{}: cannot create: {e}", dir.display())))?;
+        files::check_output_dir(dir)?;
     }
     let file = SceneFile::load(&a.scene)?;
     let model = load_model(a.model.as_deref()).map_err(CliError::input)?;
@@ -427,173 +580,157 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
         a.hold,
         a.reach_fraction,
     )?;
+    let mut files = Outputs::new();
     if let Some(path) = &a.csv {
-        let mut f = std::fs::File::create(path)
-            .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))?;
-        f.write_all(trajectory_csv(&r.samples).as_bytes())
-            .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))?;
+        files.add(path.clone(), trajectory_csv(&r.samples).into_bytes());
     }
-    let plots = match &a.plot {
-        Some(dir) => {
-            let title = format!(
-                "{}: tracking the {} path (seed {seed}), {} samples at {} s",
-                file.name,
-                a.algorithm.name(),
-                r.samples.len(),
-                config.dt
-            );
-            let hold_start = (a.hold > 0.0).then_some(r.summary.duration_s - a.hold);
-            write_plots(
-                dir,
-                &file_stem(&file.name),
-                a.format,
-                &r,
-                &model.model,
-                title,
-                hold_start,
-            )?
-        }
-        None => Vec::new(),
-    };
-    let s = &r.summary;
-    let fq = r.final_base.orientation.quaternion();
-    let final_quat = vec![fq.w, fq.i, fq.j, fq.k];
-    let waypoints: Vec<[f64; 3]> = r.waypoints.iter().map(|p| [p.x, p.y, p.z]).collect();
-    let mut json = json!({
-        "max_position_error_m": s.max_position_error_m,
-        "final_position_error_m": s.final_position_error_m,
-        "base_attitude_drift_deg": s.base_attitude_drift_deg,
-        "min_joint_limit_margin_deg": s.min_joint_limit_margin_deg,
-        "max_momentum_residual": s.max_momentum_residual,
-        "samples": s.samples,
-        "scene": file.name,
-        "algorithm": a.algorithm.name(),
-        "seed": seed,
-        "model": model.name,
-        "workspace": {
-            "scale": workspace.scale,
-            "origin": workspace.origin.to_vec(),
-            "rotation": workspace.rotation.iter().map(|r| r.to_vec()).collect::<Vec<_>>(),
-            "explicit": file.workspace.is_some(),
-        },
-        "waypoints": points_json(&waypoints),
-        "reach": {
-            "reach_m": r.reach.reach,
-            "fraction": a.reach_fraction,
-            "max_distance_m": r.reach.max_distance,
-            "min_distance_m": r.reach.min_distance,
-        },
-        "initial_q": r.initial.0.iter().copied().collect::<Vec<_>>(),
-        "initial_solve_iterations": r.initial.1,
-        "initial_solve_residual_m": r.initial.2,
-        "final_q": r.final_q.iter().copied().collect::<Vec<_>>(),
-        "final_base_position": v3(&r.final_base.position),
-        "final_base_quaternion": final_quat,
-        "final_end_effector": v3(&r.final_position),
-        "max_base_attitude_drift_deg": s.max_base_attitude_drift_deg,
-        "base_position_drift_m": s.base_position_drift_m,
-        "min_joint_limit_margin_joint": s.min_margin_joint,
-        "max_momentum_residual_abs": s.max_momentum_residual_abs.to_vec(),
-        "momentum_scale": s.momentum_scale.to_vec(),
-        "com_drift_m": s.com_drift_m,
-        "duration_s": s.duration_s,
-        "dt_s": config.dt,
-        "speed_m_s": config.speed,
-        "gain_per_s": config.gain,
-        "min_manipulability": s.min_manipulability,
-        "damped_samples": s.damped_samples,
-        "max_joint_rate_rad_s": s.max_joint_rate,
-        "rate_limited_samples": s.rate_limited_samples,
-        "guarded_samples": s.guarded_samples,
-        "end_effector_rotation_deg": s.end_effector_rotation_deg,
-        "path_length_m": plan.length * workspace.scale,
-    });
-    if a.plot.is_some() {
-        json["plots"] = json!(plots);
+    if let Some(dir) = &a.plot {
+        let title = format!(
+            "{}: tracking the {} path (seed {seed}), {} samples at {} s",
+            file.name,
+            a.algorithm.name(),
+            r.samples.len(),
+            config.dt
+        );
+        let hold_start = (a.hold > 0.0).then_some(r.summary.duration_s - a.hold);
+        let stem = file_stem(&file.name);
+        add_plots(
+            &mut files,
+            dir,
+            &stem,
+            a.format,
+            &r,
+            &model.model,
+            title,
+            hold_start,
+        )?;
     }
-    let mut text = String::new();
-    let _ = writeln!(
-        text,
-        "scene      {} ({} path, seed {seed}, {} waypoints, {:.3} m long)",
-        file.name,
-        a.algorithm.name(),
-        r.waypoints.len(),
-        plan.length * workspace.scale
-    );
-    let _ = writeln!(
-        text,
-        "workspace  {} m/unit, origin [{:.3}, {:.3}, {:.3}] m{}; waypoints {:.3}-{:.3} m from the shoulder (reach {:.3} m)",
-        workspace.scale,
-        workspace.origin[0],
-        workspace.origin[1],
-        workspace.origin[2],
-        if file.workspace.is_some() {
-            ""
-        } else {
-            " (default)"
-        },
-        r.reach.min_distance,
-        r.reach.max_distance,
-        r.reach.reach
-    );
-    let qs: Vec<String> = r
-        .initial
-        .0
-        .iter()
-        .map(|x| format!("{:.1}", x.to_degrees()))
+    let plots: Vec<String> = files
+        .paths()
+        .skip(usize::from(a.csv.is_some()))
+        .map(|p| p.display().to_string())
         .collect();
-    let _ = writeln!(
-        text,
-        "initial q  [{}] deg ({} iterations, base held)",
-        qs.join(", "),
-        r.initial.1
-    );
-    let _ = writeln!(
-        text,
-        "run        {:.2} s, {} samples at {} s, peak speed {} m/s",
-        s.duration_s, s.samples, config.dt, config.speed
-    );
-    let _ = writeln!(
-        text,
-        "error      max {:.3e} m along the path, {:.3e} m at the end",
-        s.max_position_error_m, s.final_position_error_m
-    );
-    let _ = writeln!(
-        text,
-        "joints     min limit margin {:.2} deg (joint {}), max rate {:.4} rad/s, rate-limited {} / guarded {} samples",
-        s.min_joint_limit_margin_deg,
-        s.min_margin_joint,
-        s.max_joint_rate,
-        s.rate_limited_samples,
-        s.guarded_samples
-    );
-    let _ = writeln!(
-        text,
-        "base       attitude drift {:.4} deg (max {:.4}), position drift {:.4} m",
-        s.base_attitude_drift_deg, s.max_base_attitude_drift_deg, s.base_position_drift_m
-    );
-    let _ = writeln!(
-        text,
-        "momentum   max residual {:.2e} of scale (P {:.3e} kg m/s, L {:.3e} kg m^2/s); system CoM drift {:.2e} m",
-        s.max_momentum_residual, s.momentum_scale[0], s.momentum_scale[1], s.com_drift_m
-    );
-    let _ = writeln!(
-        text,
-        "damping    min manipulability {:.4} m^3, damped {} samples",
-        s.min_manipulability, s.damped_samples
-    );
-    if let Some(p) = &a.csv {
-        let _ = writeln!(text, "trajectory {}", p.display());
-    }
-    for f in &plots {
-        let _ = writeln!(text, "plot       {f}");
-    }
-    Ok(Report { json, text })
+    let fq = r.final_base.orientation.quaternion();
+    let report = TrackReport {
+        summary: r.summary,
+        scene: file.name.clone(),
+        algorithm: a.algorithm.name(),
+        seed,
+        model: model.name.clone(),
+        workspace: WorkspaceJson {
+            scale: workspace.scale,
+            origin: workspace.origin,
+            rotation: workspace.rotation,
+            explicit: file.workspace.is_some(),
+        },
+        waypoints: r.waypoints.iter().map(v3).collect(),
+        reach: ReachJson {
+            reach_m: r.reach.reach,
+            fraction: a.reach_fraction,
+            max_distance_m: r.reach.max_distance,
+            min_distance_m: r.reach.min_distance,
+        },
+        initial_q: r.initial.0.into(),
+        initial_solve_iterations: r.initial.1,
+        initial_solve_residual_m: r.initial.2,
+        final_q: r.final_q.into(),
+        final_base_position: v3(&r.final_base.position),
+        final_base_quaternion: [fq.w, fq.i, fq.j, fq.k],
+        final_end_effector: v3(&r.final_position),
+        dt_s: config.dt,
+        speed_m_s: config.speed,
+        gain_per_s: config.gain,
+        path_length_m: plan.length * workspace.scale,
+        plots: a.plot.is_some().then_some(plots),
+        csv: a.csv.as_ref().map(|p| p.display().to_string()),
+    };
+    Ok(Finished { report, files })
 }
 
-/// Draws the run into `dir` (which exists) as `STEM-track.{svg,png}` (as `format` asks);
-/// returns the files written.
-fn write_plots(
+impl Report for TrackReport {
+    fn text(&self) -> String {
+        let (s, w) = (&self.summary, &self.workspace);
+        let mut text = String::new();
+        let _ = writeln!(
+            text,
+            "scene      {} ({} path, seed {}, {} waypoints, {:.3} m long)",
+            self.scene,
+            self.algorithm,
+            self.seed,
+            self.waypoints.len(),
+            self.path_length_m
+        );
+        let _ = writeln!(
+            text,
+            "workspace  {} m/unit, origin [{:.3}, {:.3}, {:.3}] m{}; waypoints {:.3}-{:.3} m from the shoulder (reach {:.3} m)",
+            w.scale,
+            w.origin[0],
+            w.origin[1],
+            w.origin[2],
+            if w.explicit { "" } else { " (default)" },
+            self.reach.min_distance_m,
+            self.reach.max_distance_m,
+            self.reach.reach_m
+        );
+        let qs: Vec<String> = self
+            .initial_q
+            .iter()
+            .map(|x| format!("{:.1}", x.to_degrees()))
+            .collect();
+        let _ = writeln!(
+            text,
+            "initial q  [{}] deg ({} iterations, base held)",
+            qs.join(", "),
+            self.initial_solve_iterations
+        );
+        let _ = writeln!(
+            text,
+            "run        {:.2} s, {} samples at {} s, peak speed {} m/s",
+            s.duration_s, s.samples, self.dt_s, self.speed_m_s
+        );
+        let _ = writeln!(
+            text,
+            "error      max {:.3e} m along the path, {:.3e} m at the end",
+            s.max_position_error_m, s.final_position_error_m
+        );
+        let _ = writeln!(
+            text,
+            "joints     min limit margin {:.2} deg (joint {}), max rate {:.4} rad/s, rate-limited {} / guarded {} samples",
+            s.min_joint_limit_margin_deg,
+            s.min_margin_joint,
+            s.max_joint_rate,
+            s.rate_limited_samples,
+            s.guarded_samples
+        );
+        let _ = writeln!(
+            text,
+            "base       attitude drift {:.4} deg (max {:.4}), position drift {:.4} m",
+            s.base_attitude_drift_deg, s.max_base_attitude_drift_deg, s.base_position_drift_m
+        );
+        let _ = writeln!(
+            text,
+            "momentum   max residual {:.2e} of scale (P {:.3e} kg m/s, L {:.3e} kg m^2/s); system CoM drift {:.2e} m",
+            s.max_momentum_residual, s.momentum_scale[0], s.momentum_scale[1], s.com_drift_m
+        );
+        let _ = writeln!(
+            text,
+            "damping    min manipulability {:.4} m^3, damped {} samples",
+            s.min_manipulability, s.damped_samples
+        );
+        if let Some(p) = &self.csv {
+            let _ = writeln!(text, "trajectory {p}");
+        }
+        for f in self.plots.iter().flatten() {
+            let _ = writeln!(text, "plot       {f}");
+        }
+        text
+    }
+}
+
+/// Draws the run as `DIR/STEM-track.{svg,png}` (as `format` asks) into `files`.
+#[allow(clippy::too_many_arguments)]
+fn add_plots(
+    files: &mut Outputs,
     dir: &std::path::Path,
     stem: &str,
     format: ImageFormat,
@@ -601,26 +738,19 @@ fn write_plots(
     model: &Model<f64>,
     title: String,
     hold_start: Option<f64>,
-) -> Result<Vec<String>, CliError> {
+) -> Result<(), CliError> {
     let what = "tracking figure";
     let fig = TrackFigure::of(title, &r.samples, &model.params().limits, hold_start)
         .ok_or_else(|| CliError::internal("the run has no samples to plot"))?;
-    let mut images: Vec<(String, Vec<u8>)> = Vec::new();
     if format != ImageFormat::Png {
-        images.push((
-            format!("{stem}-track.svg"),
-            crate::plot::svg(what, &fig)?.into_bytes(),
-        ));
+        let svg = crate::plot::svg(what, &fig)?.into_bytes();
+        files.add(dir.join(format!("{stem}-track.svg")), svg);
     }
     if format != ImageFormat::Svg {
-        images.push((format!("{stem}-track.png"), crate::plot::png(what, &fig)?));
+        files.add(
+            dir.join(format!("{stem}-track.png")),
+            crate::plot::png(what, &fig)?,
+        );
     }
-    let mut files = Vec::new();
-    for (name, bytes) in &images {
-        let path = dir.join(name);
-        std::fs::write(&path, bytes)
-            .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))?;
-        files.push(path.display().to_string());
-    }
-    Ok(files)
+    Ok(())
 }

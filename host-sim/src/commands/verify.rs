@@ -4,18 +4,28 @@
 //! optimal), both colony kernels and seeds 1..=N run twice; the two runs must agree bit
 //! for bit. Each preset runs on its own grid (paper: ratio heuristic, tuned: detour), the
 //! classic colony on both. Then each result is compared with `--golden/<scene>.txt`, one
-//! line per run: `<heuristic> <method> <kernel> <preset> <seed> <length> <hash>`. `--bless` writes those files from
-//! the code's own output, so a change of behaviour shows up as a diff in review.
+//! line per run: `<heuristic> <method> <kernel> <preset> <seed> <length> <hash>`, matched by
+//! its first five fields, so goldens blessed with more seeds check a run with fewer (the
+//! lines of higher seeds are counted as not checked). `--bless` writes those files from the
+//! code's own output, so a change of behaviour shows up as a diff in review.
+//!
+//! Every scene is loaded and its work bounded before the first run; a golden file is named
+//! after its scene's `name` (which the scene loader restricts to a plain file name), two
+//! scenes with one name are refused, and `--bless` writes every golden file or none.
 
 use crate::cli::CommonFlags;
 use crate::error::CliError;
-use crate::output::{Mode, Report};
+use crate::files::{self, Outputs};
+use crate::limits::{self, MAX_GOLDEN_BYTES, MAX_SCENES};
+use crate::output::{Finished, Report};
 use crate::planner::{Prepared, Request, run as run_plan};
 use crate::scene_file::SceneFile;
+use indicatif::ProgressBar;
 use rayon::prelude::*;
-use serde_json::json;
+use serde::Serialize;
 use spacearm_core::colony::ColonyConfig;
 use spacearm_core::params::{Algorithm, KernelKind, Preset};
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -39,13 +49,6 @@ pub struct VerifyArgs {
     pub common: CommonFlags,
 }
 
-impl VerifyArgs {
-    /// Output mode.
-    pub fn mode(&self) -> Mode {
-        self.common.mode()
-    }
-}
-
 /// One planner configuration to verify.
 #[derive(Clone, Copy)]
 struct Case {
@@ -55,48 +58,155 @@ struct Case {
     seed: u64,
 }
 
-/// Runs `verify`.
-pub fn run(a: &VerifyArgs) -> Result<Report, CliError> {
-    let scenes = scene_files(&a.scenes)?;
-    let mut text = String::new();
-    let mut summary = Vec::new();
-    for path in &scenes {
-        let mut lines = Vec::new();
-        let mut name = String::new();
-        for preset in [Preset::Paper, Preset::Tuned] {
-            let p = Prepared::new(SceneFile::load(path)?, preset.heuristic())?;
-            lines.extend(golden_lines(&p, preset, a.seeds)?);
-            name.clone_from(&p.file.name);
+/// The report of `verify`.
+#[derive(Clone, Debug, Serialize)]
+pub struct VerifyReport {
+    /// One entry per scene, in file-name order.
+    pub scenes: Vec<SceneStatus>,
+    /// Seeds 1..=N per colony.
+    pub seeds: u64,
+}
+
+/// The verdict on one scene.
+#[derive(Clone, Debug, Serialize)]
+pub struct SceneStatus {
+    /// Scene name.
+    pub scene: String,
+    /// Runs compared (each run twice).
+    pub runs: usize,
+    /// `ok` or `blessed`.
+    pub status: &'static str,
+    /// Golden lines of seeds above `--seeds`, not checked by this run.
+    pub unchecked: usize,
+    /// The golden file.
+    pub golden: String,
+}
+
+impl Report for VerifyReport {
+    fn text(&self) -> String {
+        let mut text = String::new();
+        for s in &self.scenes {
+            let _ = write!(
+                text,
+                "{:<8} {} ({} runs, each twice, identical",
+                s.status, s.golden, s.runs
+            );
+            if s.unchecked > 0 {
+                let _ = write!(
+                    text,
+                    "; {} golden lines of higher seeds not checked",
+                    s.unchecked
+                );
+            }
+            let _ = writeln!(text, ")");
         }
-        let golden = a.golden.join(format!("{name}.txt"));
-        let status = if a.bless {
-            write_golden(&golden, &lines)?;
-            "blessed"
-        } else {
-            compare_golden(&golden, &lines)?;
-            "ok"
-        };
-        let _ = writeln!(
-            text,
-            "{status:<8} {} ({} runs, each twice, identical)",
-            golden.display(),
-            lines.len()
-        );
-        summary.push(json!({ "scene": name, "runs": lines.len(), "status": status }));
+        text
     }
-    Ok(Report {
-        json: json!({ "scenes": summary, "seeds": a.seeds }),
-        text,
+}
+
+/// A scene file, loaded and named, before any run.
+struct Entry {
+    path: PathBuf,
+    name: String,
+    golden: PathBuf,
+}
+
+/// Runs `verify`.
+pub fn run(a: &VerifyArgs) -> Result<Finished<VerifyReport>, CliError> {
+    if a.bless {
+        files::check_output_dir(&a.golden)?;
+    }
+    let entries = entries(a)?;
+    let bar = a.common.mode().progress(
+        entries.len() as u64 * 2 * cases(Preset::Paper, a.seeds).len() as u64,
+        "runs",
+    );
+    let mut scenes = Vec::new();
+    let mut files = Outputs::new();
+    for e in &entries {
+        let mut lines = Vec::new();
+        for preset in [Preset::Paper, Preset::Tuned] {
+            let p = Prepared::new(SceneFile::load(&e.path)?, preset.heuristic())?;
+            lines.extend(golden_lines(&p, preset, a.seeds, &bar)?);
+        }
+        let (status, unchecked) = if a.bless {
+            files.add(e.golden.clone(), golden_text(&lines).into_bytes());
+            ("blessed", 0)
+        } else {
+            ("ok", compare_golden(&e.golden, &lines, a.seeds)?)
+        };
+        scenes.push(SceneStatus {
+            scene: e.name.clone(),
+            runs: lines.len(),
+            status,
+            unchecked,
+            golden: e.golden.display().to_string(),
+        });
+    }
+    bar.finish_and_clear();
+    Ok(Finished {
+        report: VerifyReport {
+            scenes,
+            seeds: a.seeds,
+        },
+        files,
     })
+}
+
+/// Loads every scene once, refuses two scenes of one name, and bounds the work, all before
+/// the first run.
+fn entries(a: &VerifyArgs) -> Result<Vec<Entry>, CliError> {
+    let mut entries: Vec<Entry> = Vec::new();
+    let mut work = 0.0;
+    for path in scene_files(&a.scenes)? {
+        let file = SceneFile::load(&path)?;
+        if let Some(other) = entries.iter().find(|e| e.name == file.name) {
+            return Err(CliError::input(format!(
+                "{} and {} are both named {:?}: each scene's golden file is named after it",
+                other.path.display(),
+                path.display(),
+                file.name
+            )));
+        }
+        let per_seed: f64 = [Preset::Paper, Preset::Tuned]
+            .iter()
+            .map(|&preset| {
+                let improved =
+                    limits::candidates_per_run(&file.scene, &ColonyConfig::improved(preset));
+                let classic = limits::candidates_per_run(&file.scene, &ColonyConfig::classic());
+                // Two kernels, each run twice.
+                4.0 * (improved + classic)
+            })
+            .sum();
+        work += per_seed * a.seeds as f64;
+        entries.push(Entry {
+            golden: a.golden.join(format!("{}.txt", file.name)),
+            name: file.name,
+            path,
+        });
+    }
+    limits::check_candidates(work, &a.scenes.display().to_string(), "--seeds")?;
+    Ok(entries)
 }
 
 fn scene_files(dir: &Path) -> Result<Vec<PathBuf>, CliError> {
     let rd = std::fs::read_dir(dir)
         .map_err(|e| CliError::input(format!("{}: cannot read directory: {e}", dir.display())))?;
-    let mut out: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
+    let mut out: Vec<PathBuf> = Vec::new();
+    for entry in rd {
+        let p = entry
+            .map_err(|e| CliError::input(format!("{}: cannot read directory: {e}", dir.display())))?
+            .path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            if out.len() == MAX_SCENES {
+                return Err(CliError::input(format!(
+                    "{}: more than {MAX_SCENES} *.toml scenes",
+                    dir.display()
+                )));
+            }
+            out.push(p);
+        }
+    }
     out.sort();
     if out.is_empty() {
         return Err(CliError::input(format!(
@@ -131,7 +241,12 @@ fn cases(preset: Preset, seeds: u64) -> Vec<Case> {
 }
 
 /// Runs every case twice, checks the pair is identical, returns the golden lines in order.
-fn golden_lines(p: &Prepared, preset: Preset, seeds: u64) -> Result<Vec<String>, CliError> {
+fn golden_lines(
+    p: &Prepared,
+    preset: Preset,
+    seeds: u64,
+    bar: &ProgressBar,
+) -> Result<Vec<String>, CliError> {
     cases(preset, seeds)
         .into_par_iter()
         .map(|c| {
@@ -146,6 +261,7 @@ fn golden_lines(p: &Prepared, preset: Preset, seeds: u64) -> Result<Vec<String>,
                 seed: c.seed,
             };
             let (first, second) = (run_plan(p, &req)?, run_plan(p, &req)?);
+            bar.inc(1);
             let preset = if c.method == Algorithm::Improved {
                 c.preset.name()
             } else {
@@ -175,53 +291,84 @@ fn golden_lines(p: &Prepared, preset: Preset, seeds: u64) -> Result<Vec<String>,
         .collect()
 }
 
-fn write_golden(path: &Path, lines: &[String]) -> Result<(), CliError> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::input(format!("{}: {e}", dir.display())))?;
-    }
-    let body = format!(
+fn golden_text(lines: &[String]) -> String {
+    format!(
         "# golden results: heuristic method kernel preset seed length hash (written by host-sim verify --bless)\n{}\n",
         lines.join("\n")
-    );
-    std::fs::write(path, body).map_err(|e| CliError::input(format!("{}: {e}", path.display())))
+    )
 }
 
-fn compare_golden(path: &Path, lines: &[String]) -> Result<(), CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        CliError::failed(format!(
-            "{}: cannot read golden file ({e}); run host-sim verify --bless",
+/// A golden line split into its key (the first five fields: what ran) and its result.
+fn split_line(line: &str) -> Option<(String, String, u64)> {
+    let fields: Vec<&str> = line.split_whitespace().collect();
+    let [h, m, k, p, seed, length, hash] = fields.as_slice() else {
+        return None;
+    };
+    let seed: u64 = seed.parse().ok()?;
+    Some((
+        format!("{h} {m} {k} {p} {seed}"),
+        format!("{length} {hash}"),
+        seed,
+    ))
+}
+
+/// Compares the runs' lines with the golden file at `path`: every run needs its golden line
+/// with the same result; golden lines of seeds above `seeds` are not checked (their count is
+/// returned), any other golden line must belong to a run.
+fn compare_golden(path: &Path, lines: &[String], seeds: u64) -> Result<usize, CliError> {
+    if !path.is_file() {
+        return Err(CliError::failed(format!(
+            "{}: cannot read golden file (no such file); run host-sim verify --bless",
             path.display()
-        ))
-    })?;
-    let golden: Vec<&str> = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .collect();
-    for (i, line) in lines.iter().enumerate() {
-        match golden.get(i) {
-            Some(g) if *g == line => {}
-            Some(g) => {
+        )));
+    }
+    let text = files::read_text(path, MAX_GOLDEN_BYTES, "a golden file")?;
+    let mut golden: BTreeMap<String, (usize, String, u64)> = BTreeMap::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.starts_with('#') || line.is_empty() {
+            continue;
+        }
+        let (key, result, seed) = split_line(line).ok_or_else(|| {
+            CliError::input(format!(
+                "{}:{}: not a golden line `heuristic method kernel preset seed length hash`",
+                path.display(),
+                n + 1
+            ))
+        })?;
+        if golden.insert(key.clone(), (n + 1, result, seed)).is_some() {
+            return Err(CliError::input(format!(
+                "{}:{}: a second golden line for `{key}`",
+                path.display(),
+                n + 1
+            )));
+        }
+    }
+    for line in lines {
+        let (key, result, _) =
+            split_line(line).ok_or_else(|| CliError::internal(format!("golden line `{line}`")))?;
+        match golden.remove(&key) {
+            Some((_, g, _)) if g == result => {}
+            Some((n, g, _)) => {
                 return Err(CliError::failed(format!(
-                    "{}: result changed: expected `{g}`, got `{line}`",
+                    "{}:{n}: result changed: expected `{key} {g}`, got `{line}`",
                     path.display()
                 )));
             }
             None => {
                 return Err(CliError::failed(format!(
-                    "{}: missing golden line for `{line}`",
+                    "{}: missing golden line for `{line}`; run host-sim verify --bless",
                     path.display()
                 )));
             }
         }
     }
-    if golden.len() != lines.len() {
+    // What is left matched no run: lines of higher seeds are fine, anything else is not.
+    if let Some((key, (n, _, _))) = golden.iter().find(|(_, (_, _, seed))| *seed <= seeds) {
         return Err(CliError::failed(format!(
-            "{}: {} golden lines, {} results",
-            path.display(),
-            golden.len(),
-            lines.len()
+            "{}:{n}: golden line `{key}` matches no run",
+            path.display()
         )));
     }
-    Ok(())
+    Ok(golden.len())
 }

@@ -25,30 +25,65 @@ impl Curve {
     /// Mean, min and max per iteration of the runs' histories; a run shorter than the
     /// longest counts only where it has values. `None` when no run has any value.
     pub fn of(label: String, color: RGBColor, histories: &[Vec<f64>]) -> Option<Curve> {
-        let len = histories.iter().map(Vec::len).max().unwrap_or(0);
-        if len == 0 {
+        let mut sum = CurveSum::default();
+        histories.iter().for_each(|h| sum.add(h));
+        sum.curve(label, color)
+    }
+}
+
+/// The per-iteration sums of [`Curve::of`], added one run at a time: `plot` folds its runs in
+/// seed order, a chunk at a time, so memory does not grow with `--runs`. Values add in run
+/// order, so the means are the same bits as summing all histories at once.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CurveSum {
+    sum: Vec<f64>,
+    count: Vec<u32>,
+    min: Vec<f64>,
+    max: Vec<f64>,
+}
+
+impl CurveSum {
+    /// Adds one run's history (non-finite values are left out).
+    pub fn add(&mut self, history: &[f64]) {
+        if history.len() > self.sum.len() {
+            let n = history.len();
+            self.sum.resize(n, 0.0);
+            self.count.resize(n, 0);
+            self.min.resize(n, f64::INFINITY);
+            self.max.resize(n, f64::NEG_INFINITY);
+        }
+        for (i, &x) in history.iter().enumerate().filter(|(_, x)| x.is_finite()) {
+            if let (Some(s), Some(c), Some(lo), Some(hi)) = (
+                self.sum.get_mut(i),
+                self.count.get_mut(i),
+                self.min.get_mut(i),
+                self.max.get_mut(i),
+            ) {
+                *s += x;
+                *c += 1;
+                *lo = lo.min(x);
+                *hi = hi.max(x);
+            }
+        }
+    }
+
+    /// The curve; `None` when some iteration has no value at all.
+    pub fn curve(&self, label: String, color: RGBColor) -> Option<Curve> {
+        if self.sum.is_empty() || self.count.contains(&0) {
             return None;
         }
-        let (mut mean, mut min, mut max) = (Vec::new(), Vec::new(), Vec::new());
-        for i in 0..len {
-            let values: Vec<f64> = histories
-                .iter()
-                .filter_map(|h| h.get(i).copied())
-                .filter(|x| x.is_finite())
-                .collect();
-            if values.is_empty() {
-                return None;
-            }
-            mean.push(values.iter().sum::<f64>() / values.len() as f64);
-            min.push(values.iter().copied().fold(f64::INFINITY, f64::min));
-            max.push(values.iter().copied().fold(f64::NEG_INFINITY, f64::max));
-        }
+        let mean = self
+            .sum
+            .iter()
+            .zip(&self.count)
+            .map(|(s, &c)| s / f64::from(c))
+            .collect();
         Some(Curve {
             label,
             color,
             mean,
-            min,
-            max,
+            min: self.min.clone(),
+            max: self.max.clone(),
         })
     }
 }
