@@ -23,8 +23,8 @@ use std::fs;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
-/// Reads a UTF-8 text file of at most `limit` bytes; `what` says what the file holds, for the
-/// message of a file that is too large. Every failure is bad input (exit code 2).
+/// Reads a UTF-8 text file of at most `limit` bytes; `what` names the kind of file in the
+/// message of one that is too large. Every failure is bad input (exit code 2).
 pub fn read_text(path: &Path, limit: u64, what: &str) -> Result<String, CliError> {
     let cannot = |e: &dyn std::fmt::Display| {
         CliError::input(format!("{}: cannot read: {e}", path.display()))
@@ -39,9 +39,8 @@ pub fn read_text(path: &Path, limit: u64, what: &str) -> Result<String, CliError
         .map_err(|e| cannot(&e))?;
     if bytes.len() as u64 > limit {
         return Err(CliError::input(format!(
-            "{}: larger than {} bytes, the most {what} can need",
-            path.display(),
-            limit
+            "{}: larger than {limit} bytes, the limit for {what}",
+            path.display()
         )));
     }
     String::from_utf8(bytes).map_err(|e| {

@@ -3,11 +3,21 @@
 //! The file format is documented in `models/srs7.toml` itself. Angles are in degrees in the
 //! file and radians in the core; the DH table may be given in either convention and is
 //! converted to the modified form the core stores. Every failure is one line of text.
+//!
+//! As for scene files (issue 16): a file larger than [`MAX_INPUT_BYTES`] is refused before
+//! parsing, every fixed-length array must have exactly its length ([`Exact`]), and `name` is
+//! a plain identifier ([`check_name`]).
 
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
+use serde::de::{Deserializer, Error as _};
+
+use crate::exact::Exact;
+use crate::files::read_text;
+use crate::limits::MAX_INPUT_BYTES;
+use crate::scene_file::check_name;
 use spacearm_core::kinematics::{
     BaseInertia, DhRow, JOINTS, JointLimit, LinkInertia, Model, ModelParams, Mount, StandardDhRow,
     modified_from_standard,
@@ -37,18 +47,37 @@ enum Convention {
     Modified,
 }
 
-#[derive(Deserialize)]
-#[serde(untagged)]
-enum InertiaSpec {
-    Diagonal([f64; 3]),
-    Full([[f64; 3]; 3]),
-}
+/// An inertia tensor: `[Ixx, Iyy, Izz]` (diagonal) or three rows of three.
+struct InertiaSpec(Matrix3<f64>);
 
 impl InertiaSpec {
     fn matrix(&self) -> Matrix3<f64> {
-        match self {
-            Self::Diagonal(d) => Matrix3::from_diagonal(&Vector3::from(*d)),
-            Self::Full(rows) => rows_to_matrix(rows),
+        self.0
+    }
+}
+
+impl<'de> Deserialize<'de> for InertiaSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Values {
+            Diagonal(Vec<f64>),
+            Full(Vec<Vec<f64>>),
+        }
+        const EXPECTED: &str = "expected [Ixx, Iyy, Izz] or three rows of three numbers";
+        let bad = |found: String| D::Error::custom(format!("{EXPECTED}, found {found}"));
+        match Values::deserialize(d).map_err(|_| D::Error::custom(EXPECTED))? {
+            Values::Diagonal(v) => match <[f64; 3]>::try_from(v.as_slice()) {
+                Ok(diag) => Ok(Self(Matrix3::from_diagonal(&Vector3::from(diag)))),
+                Err(_) => Err(bad(format!("{} numbers", v.len()))),
+            },
+            Values::Full(rows) => {
+                let lens: Vec<usize> = rows.iter().map(Vec::len).collect();
+                if lens != [3, 3, 3] {
+                    return Err(bad(format!("rows of {lens:?} numbers")));
+                }
+                Ok(Self(Matrix3::from_fn(|i, j| rows[i][j])))
+            }
         }
     }
 }
@@ -82,15 +111,15 @@ struct LinkSpec {
     #[serde(default)]
     #[allow(dead_code)]
     length: Option<f64>,
-    com: [f64; 3],
+    com: Exact<f64, 3>,
     inertia: InertiaSpec,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct MountSpec {
-    position: [f64; 3],
-    rotation: [[f64; 3]; 3],
+    position: Exact<f64, 3>,
+    rotation: Exact<Exact<f64, 3>, 3>,
 }
 
 #[derive(Deserialize)]
@@ -98,7 +127,7 @@ struct MountSpec {
 struct ModelFile {
     name: String,
     dh_convention: Convention,
-    tool: [f64; 3],
+    tool: Exact<f64, 3>,
     base_to_joint1: MountSpec,
     base: BaseSpec,
     joint: Vec<JointSpec>,
@@ -134,6 +163,7 @@ pub fn parse_model(text: &str, source: &str) -> Result<LoadedModel, String> {
     let file: ModelFile =
         toml::from_str(text).map_err(|e| format!("{source}: {}", toml_error(text, &e)))?;
     let fail = |m: String| format!("{source}: {m}");
+    check_name(&file.name).map_err(|e| fail(format!("name: {e}")))?;
     let joints = exactly_seven(file.joint, "joint").map_err(fail)?;
     let links = exactly_seven(file.link, "link").map_err(fail)?;
     let dh = match file.dh_convention {
@@ -156,8 +186,8 @@ pub fn parse_model(text: &str, source: &str) -> Result<LoadedModel, String> {
     let params = ModelParams {
         dh,
         base_to_joint1: Mount {
-            position: Vector3::from(file.base_to_joint1.position),
-            rotation: rows_to_matrix(&file.base_to_joint1.rotation),
+            position: Vector3::from(file.base_to_joint1.position.into_inner()),
+            rotation: rows_to_matrix(&file.base_to_joint1.rotation.rows()),
         },
         base: BaseInertia {
             mass: file.base.mass,
@@ -165,10 +195,10 @@ pub fn parse_model(text: &str, source: &str) -> Result<LoadedModel, String> {
         },
         links: links.each_ref().map(|l| LinkInertia {
             mass: l.mass,
-            com: Vector3::from(l.com),
+            com: Vector3::from(l.com.into_inner()),
             inertia: l.inertia.matrix(),
         }),
-        tool: Vector3::from(file.tool),
+        tool: Vector3::from(file.tool.into_inner()),
         limits: joints.each_ref().map(|j| JointLimit {
             lower: j.lower_deg.to_radians(),
             upper: j.upper_deg.to_radians(),
@@ -184,8 +214,8 @@ pub fn parse_model(text: &str, source: &str) -> Result<LoadedModel, String> {
 
 /// Reads and validates the model file at `path`.
 pub fn load_model_file(path: &Path) -> Result<LoadedModel, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read model file {}: {e}", path.display()))?;
+    let text = read_text(path, MAX_INPUT_BYTES, "a model file")
+        .map_err(|e| format!("model file {}", e.message))?;
     parse_model(&text, &path.display().to_string())
 }
 

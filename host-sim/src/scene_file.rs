@@ -1,11 +1,21 @@
 //! Scene files (SPEC §1): TOML through serde, validated by the core, with errors that name
 //! the file, the line and the field.
+//!
+//! What the file format itself must refuse is refused here (issue 16): a file larger than
+//! [`MAX_INPUT_BYTES`] (before parsing), an array longer or shorter than its fixed length
+//! ([`Exact`]), and a `name` that is not a plain identifier (it names golden and plot files
+//! and is printed in one-line reports, so `../x` or a line break must not get through).
 
 use crate::error::CliError;
+use crate::exact::Exact;
+use crate::files::read_text;
+use crate::limits::MAX_INPUT_BYTES;
+use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use spacearm_core::colony::ColonyConfig;
 use spacearm_core::params::{Choice, MainAxis, Preset, SceneParams};
 use spacearm_core::scene::{Scene, SceneError, SceneField};
+use spacearm_core::tracking::{Placement, TrackError};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
@@ -28,9 +38,9 @@ struct FileScene {
 #[serde(deny_unknown_fields)]
 struct FileWorkspace {
     scale: f64,
-    origin: [f64; 3],
+    origin: Exact<f64, 3>,
     #[serde(default)]
-    rotation: Option<[[f64; 3]; 3]>,
+    rotation: Option<Exact<Exact<f64, 3>, 3>>,
 }
 
 /// Scale and placement of a scene in the arm's workspace (`[workspace]`, issue 5): a scene
@@ -46,6 +56,13 @@ pub struct Workspace {
 }
 
 impl Workspace {
+    /// The core's checked placement of this table: what `track` uses, and what the loader
+    /// checks so that a bad table is refused by every command, at its line.
+    pub fn placement(&self) -> Result<Placement<f64>, TrackError> {
+        let rotation = Matrix3::from_fn(|i, j| self.rotation[i][j]);
+        Placement::new_checked(self.scale, Vector3::from(self.origin), rotation)
+    }
+
     /// The placement of the paper scene (`scenes/paper.toml`), also used by a scene without
     /// a `[workspace]` table: 0.05 m per unit; scene x → inertial y, scene y → inertial z,
     /// scene z → inertial x; scene origin at (2.05, −0.55, 0.55) m. The paper's planned paths
@@ -63,24 +80,24 @@ impl Workspace {
 struct FileGrid {
     main_axis: Spanned<String>,
     bounds: Spanned<FileBounds>,
-    spacing: Spanned<[f64; 3]>,
-    window: Spanned<[u16; 2]>,
+    spacing: Spanned<Exact<f64, 3>>,
+    window: Spanned<Exact<u16, 2>>,
     clearance: Spanned<f64>,
-    start: Spanned<[f64; 3]>,
-    goal: Spanned<[f64; 3]>,
+    start: Spanned<Exact<f64, 3>>,
+    goal: Spanned<Exact<f64, 3>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FileBounds {
-    min: [f64; 3],
-    max: [f64; 3],
+    min: Exact<f64, 3>,
+    max: Exact<f64, 3>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FileObstacle {
-    vertices: Vec<[f64; 3]>,
+    vertices: Vec<Exact<f64, 3>>,
 }
 
 /// The optional `[aco]` table: a preset, a seed, and overrides of the improved colony.
@@ -144,8 +161,7 @@ struct FieldSpans {
 impl SceneFile {
     /// Reads and validates a scene file; every failure is a bad-input error (exit code 2).
     pub fn load(path: &Path) -> Result<SceneFile, CliError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| CliError::input(format!("{}: cannot read: {e}", path.display())))?;
+        let text = read_text(path, MAX_INPUT_BYTES, "a scene file")?;
         Self::parse(path, text)
     }
 
@@ -175,29 +191,41 @@ impl SceneFile {
         let main_axis = named::<MainAxis>(path, &text, "grid.main_axis", &g.main_axis)?;
         let params = SceneParams {
             main_axis,
-            bounds_min: g.bounds.get_ref().min,
-            bounds_max: g.bounds.get_ref().max,
-            spacing: *g.spacing.get_ref(),
-            window: *g.window.get_ref(),
+            bounds_min: g.bounds.get_ref().min.into_inner(),
+            bounds_max: g.bounds.get_ref().max.into_inner(),
+            spacing: g.spacing.get_ref().into_inner(),
+            window: g.window.get_ref().into_inner(),
             clearance: *g.clearance.get_ref(),
-            start: *g.start.get_ref(),
-            goal: *g.goal.get_ref(),
+            start: g.start.get_ref().into_inner(),
+            goal: g.goal.get_ref().into_inner(),
         };
-        let verts: Vec<&[[f64; 3]]> = file
+        let vertex_lists: Vec<Vec<[f64; 3]>> = file
             .obstacles
             .iter()
-            .map(|o| o.get_ref().vertices.as_slice())
+            .map(|o| {
+                o.get_ref()
+                    .vertices
+                    .iter()
+                    .map(|v| v.into_inner())
+                    .collect()
+            })
             .collect();
+        let verts: Vec<&[[f64; 3]]> = vertex_lists.iter().map(Vec::as_slice).collect();
         let (preset, improved, seed) = colony_settings(path, &text, file.aco.as_ref())?;
         let name = file.name.get_ref().clone();
+        if let Err(why) = check_name(&name) {
+            let line = line_of(&text, file.name.span().start);
+            return Err(located(path, Some(line), &format!("name: {why}")));
+        }
         let workspace = file.workspace.as_ref().map(|w| {
             let w = w.get_ref();
             Workspace {
                 scale: w.scale,
-                origin: w.origin,
-                rotation: w
-                    .rotation
-                    .unwrap_or([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+                origin: w.origin.into_inner(),
+                rotation: w.rotation.map_or(
+                    [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    Exact::rows,
+                ),
             }
         });
         let locator = Locator {
@@ -205,6 +233,15 @@ impl SceneFile {
             text,
             spans,
         };
+        if let Some(e) = workspace.as_ref().and_then(|w| w.placement().err()) {
+            let span = locator
+                .spans
+                .workspace
+                .as_ref()
+                .unwrap_or(&locator.spans.grid);
+            let line = line_of(&locator.text, span.start);
+            return Err(located(path, Some(line), &e.to_string()));
+        }
         let scene = Scene::new_checked(params, &verts)
             .map_err(|e| locator.field_error(e.field(), &e.to_string()))?;
         Ok(SceneFile {
@@ -299,6 +336,27 @@ fn named<T: Choice>(
             &format!("{key}: expected {expected}, found {name:?}"),
         )
     })
+}
+
+/// Longest scene name.
+pub const MAX_NAME: usize = 64;
+
+/// A scene name is a plain identifier: 1 to [`MAX_NAME`] ASCII letters, digits, `_`, `-`
+/// and `.`, not starting with `.`. It becomes a file name (`verify`'s golden file, `plot`'s
+/// images) and a word of one-line reports and of the firmware's `PLAN` lines.
+pub fn check_name(name: &str) -> Result<(), String> {
+    let ok_char = |c: char| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.');
+    if name.is_empty()
+        || name.len() > MAX_NAME
+        || name.starts_with('.')
+        || !name.chars().all(ok_char)
+    {
+        return Err(format!(
+            "must be 1 to {MAX_NAME} of the characters A-Z a-z 0-9 _ - . and not start with \
+             '.', found {name:?}"
+        ));
+    }
+    Ok(())
 }
 
 /// The key assigned on a 1-based line (`key = ...`), to name the field of a parse error.

@@ -17,8 +17,8 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::Serialize;
 use spacearm_core::kinematics::{BasePose, JointVector, Model};
 use spacearm_core::tracking::{
-    InitialConfig, Placement, ReachReport, Sample, Segment, TrackError, Tracker, TrackerConfig,
-    check_reach, limit_margin, solve_initial,
+    InitialConfig, ReachReport, Sample, Segment, TrackError, Tracker, TrackerConfig, check_reach,
+    limit_margin, solve_initial,
 };
 
 use crate::choice::parser;
@@ -201,9 +201,7 @@ pub fn track_path(
     hold: f64,
     reach_fraction: f64,
 ) -> Result<TrackRun, CliError> {
-    let rot = Matrix3::from_fn(|i, j| workspace.rotation[i][j]);
-    let placement = Placement::new_checked(workspace.scale, Vector3::from(workspace.origin), rot)
-        .map_err(|e| core_error(scene, &e))?;
+    let placement = workspace.placement().map_err(|e| core_error(scene, &e))?;
     let waypoints: Vec<Vector3<f64>> = path
         .iter()
         .map(|p| placement.to_inertial(&Vector3::from(*p)))
