@@ -4,13 +4,14 @@
 //! which stops after a limit ([`crate::limits`]): `plan /dev/zero` or a scene of tens of
 //! megabytes is refused after reading at most the limit, before anything is parsed.
 //!
-//! **Writing.** A command stages its files in an [`Outputs`] set; [`Outputs::commit`] runs only
-//! after the command's work succeeded. It writes each file to a temporary file in the target's
-//! own directory, and only when every one of them is written renames them into place (a rename
-//! within a directory replaces the target atomically). When a write fails nothing is renamed:
-//! the temporary files are removed, and so are the directories the commit created. A target
+//! **Writing.** A command stages its files in an [`Outputs`] set, handed over only when the
+//! command's work succeeded. [`Outputs::stage`] writes each file to a temporary file in the
+//! target's own directory; [`Staged::publish`] renames them all into place (a rename within a
+//! directory replaces the target atomically) once every one is written and the report is on
+//! stdout (`output::finish`). When any write fails, stdout's included, nothing is renamed: the
+//! temporary files are removed, and so are the directories the staging created. A target
 //! that exists and is not a regular file (`/dev/null`, a FIFO) is written in place instead,
-//! before the renames: renaming over a device would replace the device.
+//! while staging: renaming over a device would replace the device.
 //!
 //! **Checks before the work.** [`check_output_dir`] and [`check_output_file`] catch what can be
 //! seen in advance (a file where a directory must go, a directory where a file must go, a
@@ -157,9 +158,17 @@ impl Outputs {
         self.staged.iter().map(|(p, _)| p.as_path())
     }
 
-    /// Writes every staged file, whole or not at all (see the module doc). Exit code 1 on a
-    /// write error, 2 when two staged files are one file.
+    /// Writes every staged file whole or not at all (see the module doc): [`Outputs::stage`],
+    /// then [`Staged::publish`].
     pub fn commit(self) -> Result<(), CliError> {
+        self.stage()?.publish()
+    }
+
+    /// Writes every staged file to its temporary file (and the in-place targets), creating
+    /// missing directories. Nothing is in place yet: dropping the result removes the
+    /// temporary files and the directories it created. Exit code 1 on a write error, 2 when
+    /// two staged files are one file.
+    pub fn stage(self) -> Result<Staged, CliError> {
         let mut seen = BTreeSet::new();
         for p in self.paths() {
             if !seen.insert(identity(p)) {
@@ -169,27 +178,16 @@ impl Outputs {
                 )));
             }
         }
-        let mut created = Vec::new();
-        let result = self.write_all(&mut created);
-        if result.is_err() {
-            // Emptied already: every temporary file was dropped (removed) on the way out.
-            for dir in created.iter().rev() {
-                let _ = fs::remove_dir(dir);
-            }
-        }
-        result
-    }
-
-    fn write_all(self, created: &mut Vec<PathBuf>) -> Result<(), CliError> {
-        let mut pending = Vec::new();
+        let mut staged = Staged::default();
         let mut in_place = Vec::new();
         for (path, bytes) in &self.staged {
             match target(path)? {
                 Target::InPlace => in_place.push((path, bytes)),
                 Target::Replace(real) => {
                     let dir = parent_dir(&real).to_path_buf();
-                    create_dirs(&dir, created)?;
-                    pending.push((write_temp(&dir, &real, bytes)?, real));
+                    create_dirs(&dir, &mut staged.created)?;
+                    let tmp = write_temp(&dir, &real, bytes)?;
+                    staged.pending.push((tmp, real));
                 }
             }
         }
@@ -200,11 +198,41 @@ impl Outputs {
                 .and_then(|mut f| f.write_all(bytes).and_then(|()| f.flush()));
             written.map_err(|e| cannot_write(path, &e))?;
         }
-        for (tmp, real) in pending {
+        Ok(staged)
+    }
+}
+
+/// Outputs written to temporary files, waiting to be renamed into place by
+/// [`Staged::publish`]; dropped unpublished, it removes its temporary files and the
+/// directories it created.
+#[derive(Debug, Default)]
+pub struct Staged {
+    pending: Vec<(tempfile::NamedTempFile, PathBuf)>,
+    created: Vec<PathBuf>,
+}
+
+impl Staged {
+    /// Renames every temporary file onto its target. A rename within one directory does not
+    /// fail for want of space; should one fail anyway, the targets renamed before it stay.
+    pub fn publish(mut self) -> Result<(), CliError> {
+        for (tmp, real) in std::mem::take(&mut self.pending) {
             tmp.persist(&real)
                 .map_err(|e| cannot_write(&real, &e.error))?;
         }
+        // Published: the directories hold outputs now.
+        self.created.clear();
         Ok(())
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        // Temporary files first (each removes itself), then the directories made for them
+        // (`remove_dir` only removes an empty one).
+        self.pending.clear();
+        for dir in self.created.iter().rev() {
+            let _ = fs::remove_dir(dir);
+        }
     }
 }
 

@@ -1,10 +1,10 @@
 //! The one output path of every command (issue 15): a command returns a [`Finished`] report
-//! and its staged files; [`finish`] writes the files (whole or not at all, [`crate::files`]),
-//! then prints the report on stdout, as one JSON object with `--json` and as readable text
-//! otherwise, and turns the outcome into the exit code: 0 ok, 1 failed check, internal or
-//! write error, 2 bad input. Errors are one line on stderr, plus `{"error": ...}` on stdout
-//! under `--json` (SPEC §7). Nothing here panics on a closed or full stdout or stderr: every
-//! write returns its error.
+//! and its staged files; [`finish`] writes the files to temporary files ([`crate::files`]),
+//! prints the report on stdout (one JSON object with `--json`, readable text otherwise), only
+//! then renames the files into place, and turns the outcome into the exit code: 0 ok, 1
+//! failed check, internal or write error, 2 bad input. Errors are one line on stderr, plus
+//! `{"error": ...}` on stdout under `--json` (SPEC §7). Nothing here panics on a closed or
+//! full stdout or stderr: every write returns its error.
 
 use crate::error::CliError;
 use crate::files::Outputs;
@@ -78,8 +78,11 @@ fn deliver<R: Report>(mode: Mode, done: Finished<R>) -> Result<(), CliError> {
     } else {
         done.report.text().trim_end().to_string()
     };
-    done.files.commit()?;
-    print_line(&body)
+    // Files to temporaries, then the report, then the renames: a report that cannot be
+    // printed (a full disk, a closed pipe) leaves no file behind either.
+    let staged = done.files.stage()?;
+    print_line(&body)?;
+    staged.publish()
 }
 
 /// Writes `text` and a line break to stdout and flushes: a full disk or a closed pipe is an

@@ -27,6 +27,7 @@
 //! 1e-9 of the scene size); graph answers are computed both ways so that a test can tell a
 //! real disagreement from a boundary case.
 
+pub mod cli;
 pub mod frames;
 pub mod fuzz;
 pub mod kinematics_ref;

@@ -542,8 +542,12 @@ pub fn run(a: &TrackArgs) -> Result<Finished<TrackReport>, CliError> {
     check_options(a)?;
     if let Some(csv) = &a.csv {
         files::check_output_file(csv)?;
+        let model = a
+            .model
+            .clone()
+            .or_else(crate::model_file::find_default_model);
         let mut inputs = vec![("the scene file", a.scene.as_path())];
-        inputs.extend(a.model.as_deref().map(|m| ("the model file", m)));
+        inputs.extend(model.as_deref().map(|m| ("the model file", m)));
         files::check_distinct(&[("--csv", csv)], &inputs)?;
     }
     if let Some(dir) = &a.plot {

@@ -179,8 +179,12 @@ fn entries(a: &VerifyArgs) -> Result<Vec<Entry>, CliError> {
             })
             .sum();
         work += per_seed * a.seeds as f64;
+        let golden = a.golden.join(format!("{}.txt", file.name));
+        if a.bless && golden.exists() {
+            files::check_output_file(&golden)?;
+        }
         entries.push(Entry {
-            golden: a.golden.join(format!("{}.txt", file.name)),
+            golden,
             name: file.name,
             path,
         });

@@ -353,7 +353,11 @@ impl SceneFigure {
 impl Figure for SceneFigure {
     fn size(&self) -> (u32, u32) {
         let (_, s) = self.layout();
-        let plots = (s * (self.extent(1) + self.extent(2))).round() as u32;
+        // At most 560 px by the layout; the clamp keeps a degenerate extent from sizing the
+        // image (NaN becomes 0).
+        let plots = (s * (self.extent(1) + self.extent(2)))
+            .round()
+            .clamp(0.0, 560.0) as u32;
         let h = TITLE + plots + 2 * (CAPTION + X_LABELS + 2 * MARGIN);
         (WIDTH, h.max(560))
     }
@@ -365,7 +369,8 @@ impl Figure for SceneFigure {
         title.titled(&self.title, (FONT, 20)).map_err(err)?;
         let (left, column) = body.split_horizontally(WIDTH - right);
         self.draw_3d(&left)?;
-        let top_h = (s * self.extent(1)).round() as u32 + CAPTION + X_LABELS + 2 * MARGIN;
+        let top_h =
+            (s * self.extent(1)).round().clamp(0.0, 560.0) as u32 + CAPTION + X_LABELS + 2 * MARGIN;
         let top_h = top_h.min(h - TITLE);
         let (top, side) = column.split_vertically(top_h);
         self.draw_view(
