@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Bounded fuzz run of the three fuzz targets (issue 7), then the corpus replays.
+# Bounded fuzz run of the fuzz targets (issues 7 and 16), then the corpus replays.
 #
 #   scripts/fuzz.sh [SECONDS] [--release]
 #
-# SECONDS is the time budget per target (default $SPACEARM_FUZZ_SECS, else 20). The three
-# targets run in parallel test threads of their own test binaries, one after the other.
+# SECONDS is the time budget per target (default $SPACEARM_FUZZ_SECS, else 20). The targets
+# (scene TOML; model, golden and raw-byte files; core grid; link frames) run in parallel
+# test threads of their own test binaries, one binary after the other.
 # The default profile is the dev profile: overflow checks and debug assertions are on, so
 # an arithmetic overflow is a finding (two such core bugs were found this way), and the
 # binaries are the ones `cargo test --workspace` already built. `--release` trades those
@@ -30,7 +31,7 @@ export SPACEARM_FUZZ_SECS="$secs"
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 status=0
-for t in fuzz_scene_toml fuzz_core_grid fuzz_frames; do
+for t in fuzz_scene_toml fuzz_cli_files fuzz_core_grid fuzz_frames; do
     if ! cargo test -q "${profile[@]}" -p spacearm-tests --test "$t" -- --nocapture >"$log" 2>&1; then
         status=1
     fi

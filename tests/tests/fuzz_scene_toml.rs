@@ -1,5 +1,6 @@
 //! Fuzzing the scene TOML loader (issue 7): `host_sim::scene_file::SceneFile::parse` on
-//! mutated scene files must never panic; every refusal is a bad-input error (exit code 2)
+//! mutated scene files must never panic (the model and golden loaders and the byte path of
+//! every loader are fuzzed by `fuzz_cli_files.rs`); every refusal is a bad-input error (exit code 2)
 //! with a one-line message. A share of the accepted files also gets its grid built and its
 //! optimum planned through `host_sim::planner`, which must not panic either.
 //!
@@ -69,7 +70,10 @@ fn check_input_error(e: &CliError) -> Result<(), String> {
 
 /// A coarse label for an error message, for the outcome counts.
 fn classify(message: &str) -> &'static str {
-    const KINDS: [(&str, &str); 22] = [
+    const KINDS: [(&str, &str); 25] = [
+        ("invalid length", "array-length"),
+        ("name: must be", "bad-name"),
+        ("larger than", "too-large"),
         ("NaN or infinite", "non-finite"),
         ("min must be below max", "inverted-bounds"),
         ("spacing must be positive", "bad-spacing"),

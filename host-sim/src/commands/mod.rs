@@ -46,6 +46,11 @@ impl ColonyFlags {
 
 use nalgebra::SMatrix;
 
+/// A vector as `[x, y, z]`, the JSON form of SPEC section 7.
+pub fn v3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
 /// A matrix as a list of rows, the JSON form of SPEC section 7.
 pub fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
     m.row_iter().map(|r| r.iter().copied().collect()).collect()

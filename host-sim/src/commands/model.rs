@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use super::{pretty, rows};
+use super::{pretty, rows, v3};
 use crate::error::CliError;
 use crate::model_file::{LoadedModel, load_model};
 use crate::output::{Finished, Report};
@@ -90,10 +90,6 @@ pub struct LimitJson {
     pub lower: f64,
     /// Highest angle.
     pub upper: f64,
-}
-
-fn v3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
-    [v.x, v.y, v.z]
 }
 
 impl ModelReport {

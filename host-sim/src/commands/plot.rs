@@ -17,13 +17,17 @@
 //!   iteration, mean over `--runs` runs with seeds 1..=N and their min–max band, and the
 //!   grid optimum as a horizontal line.
 
+mod report;
+
+pub use report::{ConvergenceEnd, DrawnPath, PlotPaths, PlotReport, SmoothedPath};
+
 use super::ColonyFlags;
 use crate::choice::{Selection, selection};
 use crate::cli::CommonFlags;
 use crate::error::CliError;
 use crate::files::{self, Outputs};
 use crate::limits;
-use crate::output::{Finished, Report};
+use crate::output::Finished;
 use crate::planner::{
     Outcome, Prepared, Request, SmoothOutcome, config_for, path_is_valid, run as run_plan,
     run_smoothed,
@@ -33,10 +37,8 @@ use crate::plot::scene::{PathLine, SceneFigure, hull_edges};
 use crate::plot::{self, CLASSIC, Figure, IMPROVED, OPTIMAL, SMOOTHED};
 use crate::scene_file::SceneFile;
 use rayon::prelude::*;
-use serde::Serialize;
 use spacearm_core::params::Algorithm;
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// `--format` values.
@@ -89,85 +91,6 @@ fn color_of(m: Algorithm) -> plotters::style::RGBColor {
 /// Seeds run in parallel at a time for the convergence figure; their histories are folded
 /// into the curves before the next chunk, so memory does not grow with `--runs`.
 const CHUNK: u64 = 64;
-
-/// The report of `plot`.
-#[derive(Clone, Debug, Serialize)]
-pub struct PlotReport {
-    /// The files written, in order.
-    pub files: Vec<String>,
-    /// Scene name.
-    pub scene: String,
-    /// Seed of the drawn paths.
-    pub seed: u64,
-    /// Runs per colony of the convergence figure.
-    pub runs: u64,
-    /// The grid optimum's length.
-    pub optimum: f64,
-    /// The drawn paths, by planner, and the smoothed optimum.
-    pub paths: PlotPaths,
-    /// The convergence curves' final values, by colony.
-    pub convergence: BTreeMap<&'static str, ConvergenceEnd>,
-    /// The text's length lines, in drawing order.
-    #[serde(skip)]
-    pub lines: Vec<(&'static str, f64)>,
-}
-
-/// `"paths"` of the report.
-#[derive(Clone, Debug, Serialize)]
-pub struct PlotPaths {
-    /// One entry per drawn planner, in drawing order.
-    #[serde(flatten)]
-    pub planners: BTreeMap<&'static str, DrawnPath>,
-    /// The optimum smoothed off the grid (when the optimum is drawn).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub smoothed: Option<SmoothedPath>,
-}
-
-/// A drawn path.
-#[derive(Clone, Debug, Serialize)]
-pub struct DrawnPath {
-    /// Length.
-    pub length: f64,
-    /// SPEC §5 hash.
-    pub hash: String,
-    /// The independent validity check.
-    pub valid: bool,
-}
-
-/// The smoothed optimum.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct SmoothedPath {
-    /// Length.
-    pub length: f64,
-    /// Waypoints.
-    pub waypoints: usize,
-}
-
-/// A convergence curve's last iteration.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct ConvergenceEnd {
-    /// Iterations drawn.
-    pub iterations: usize,
-    /// Mean best length after the last iteration.
-    pub final_mean: Option<f64>,
-    /// Lowest.
-    pub final_min: Option<f64>,
-    /// Highest.
-    pub final_max: Option<f64>,
-}
-
-impl Report for PlotReport {
-    fn text(&self) -> String {
-        let mut text = String::new();
-        for (m, o) in &self.lines {
-            let _ = writeln!(text, "{m:<9} length {o:.4}");
-        }
-        for f in &self.files {
-            let _ = writeln!(text, "wrote {f}");
-        }
-        text
-    }
-}
 
 /// Runs `plot`.
 pub fn run(a: &PlotArgs) -> Result<Finished<PlotReport>, CliError> {

@@ -10,6 +10,7 @@
 //! cargo run --release -p host-sim -- track scenes/paper.toml --plot docs/img --format png
 //! ```
 
+use spacearm_core::params::{Algorithm, Heuristic, KernelKind};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -21,18 +22,22 @@ use spacearm_core::tracking::{
     limit_margin, solve_initial,
 };
 
+mod bounds;
+mod report;
+
+pub use report::{ReachJson, TrackReport, WorkspaceJson};
+
 use crate::choice::parser;
 use crate::cli::CommonFlags;
 use crate::commands::plot::{ImageFormat, file_stem};
+use crate::commands::v3;
 use crate::error::CliError;
 use crate::files::{self, Outputs};
-use crate::limits::{MAX_TRACK_SAMPLES, MAX_TRACK_SUBSTEPS};
 use crate::model_file::load_model;
-use crate::output::{Finished, Report};
+use crate::output::Finished;
 use crate::planner::{Prepared, Request, config_for};
 use crate::plot::track::TrackFigure;
 use crate::scene_file::{SceneFile, Workspace};
-use spacearm_core::params::{Algorithm, Heuristic, KernelKind};
 
 /// Home pose the initial solve starts from (degrees): shoulder pitched 45° toward +x, elbow
 /// bent 70°, wrist pitched 20°, roll joints at 0.
@@ -174,7 +179,7 @@ fn system_com(model: &Model<f64>, base: &BasePose<f64>, q: &JointVector<f64>) ->
 /// A tracking failure, said about what caused it: the placement about the scene's
 /// `[workspace]` line, a setting about the setting, and a failure of the run itself about the
 /// run (it depends on the scene's path and on the arm model together).
-fn core_error(scene: &SceneFile, e: &TrackError) -> CliError {
+pub(super) fn core_error(scene: &SceneFile, e: &TrackError) -> CliError {
     match e {
         TrackError::BeyondReach { .. }
         | TrackError::BadPlacement(_)
@@ -209,7 +214,7 @@ pub fn track_path(
     let base0 = BasePose::identity();
     let reach = check_reach(model, &base0, &waypoints, reach_fraction)
         .map_err(|e| core_error(scene, &e))?;
-    check_samples(scene, &waypoints, config, hold)?;
+    bounds::check_samples(scene, &waypoints, config, hold)?;
     let start = *waypoints
         .first()
         .ok_or_else(|| CliError::internal("empty path"))?;
@@ -379,167 +384,9 @@ pub fn trajectory_csv(samples: &[Sample<f64>]) -> String {
     out
 }
 
-fn v3(v: &Vector3<f64>) -> [f64; 3] {
-    [v.x, v.y, v.z]
-}
-
-/// The report of `track`: SPEC §7's keys (the [`Summary`], flattened, so that a new figure
-/// of the summary is a new key), then the run's setting and end state.
-#[derive(Clone, Debug, Serialize)]
-pub struct TrackReport {
-    /// The summary figures.
-    #[serde(flatten)]
-    pub summary: Summary,
-    /// Scene name.
-    pub scene: String,
-    /// Planner whose path was tracked.
-    pub algorithm: &'static str,
-    /// Seed of the plan.
-    pub seed: u64,
-    /// Model name.
-    pub model: String,
-    /// Where the scene was placed.
-    pub workspace: WorkspaceJson,
-    /// Waypoints in the inertial frame (m).
-    pub waypoints: Vec<[f64; 3]>,
-    /// The reach check.
-    pub reach: ReachJson,
-    /// Initial joint angles (rad).
-    pub initial_q: [f64; 7],
-    /// Iterations of the initial solve.
-    pub initial_solve_iterations: u16,
-    /// Its position residual (m).
-    pub initial_solve_residual_m: f64,
-    /// Final joint angles (rad).
-    pub final_q: [f64; 7],
-    /// Final base position (m).
-    pub final_base_position: [f64; 3],
-    /// Final base attitude, w, x, y, z.
-    pub final_base_quaternion: [f64; 4],
-    /// Final end-effector position (m).
-    pub final_end_effector: [f64; 3],
-    /// Control period (s).
-    pub dt_s: f64,
-    /// Peak speed (m/s).
-    pub speed_m_s: f64,
-    /// Feedback gain (1/s).
-    pub gain_per_s: f64,
-    /// Length of the tracked path (m).
-    pub path_length_m: f64,
-    /// The plot files (with `--plot`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub plots: Option<Vec<String>>,
-    /// The `--csv` file, for the text.
-    #[serde(skip)]
-    pub csv: Option<String>,
-}
-
-/// `"workspace"` of the report.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct WorkspaceJson {
-    /// Metres per scene unit.
-    pub scale: f64,
-    /// Inertial position of the scene origin (m).
-    pub origin: [f64; 3],
-    /// Scene to inertial rotation, rows.
-    pub rotation: [[f64; 3]; 3],
-    /// Whether the scene file has a `[workspace]` table.
-    pub explicit: bool,
-}
-
-/// `"reach"` of the report.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct ReachJson {
-    /// Reach bound (m).
-    pub reach_m: f64,
-    /// Share of the bound a waypoint may use.
-    pub fraction: f64,
-    /// Farthest waypoint from the shoulder (m).
-    pub max_distance_m: f64,
-    /// Nearest (m).
-    pub min_distance_m: f64,
-}
-
-/// Checks the numeric options before anything runs: each must be in a range where the
-/// simulation means something (SPEC §6 units).
-fn check_options(a: &TrackArgs) -> Result<(), CliError> {
-    let ranges = [
-        ("speed", a.speed, MIN_POSITIVE, MAX_SPEED, " m/s"),
-        ("dt", a.dt, MIN_POSITIVE, MAX_DT, " s"),
-        ("hold", a.hold, 0.0, MAX_HOLD, " s"),
-        ("reach-fraction", a.reach_fraction, MIN_POSITIVE, 1.0, ""),
-    ];
-    for (name, v, lo, hi, unit) in ranges {
-        if !(v.is_finite() && v >= lo && v <= hi) {
-            let lo = if lo > 0.0 { "above 0" } else { "at least 0" };
-            return Err(CliError::input(format!(
-                "--{name} must be {lo} and at most {hi}{unit}, got {v}"
-            )));
-        }
-    }
-    if a.substeps == 0 {
-        return Err(CliError::input("--substeps must be at least 1"));
-    }
-    Ok(())
-}
-
-/// Smallest positive value of a range "above 0" (the smallest normal `f64`: a subnormal
-/// period or speed is not a number the simulation can use).
-const MIN_POSITIVE: f64 = f64::MIN_POSITIVE;
-/// Largest `--speed` (m/s): far above what the joint-rate limits let the arm follow.
-const MAX_SPEED: f64 = 10.0;
-/// Largest `--dt` (s).
-const MAX_DT: f64 = 1.0;
-/// Largest `--hold` (s).
-const MAX_HOLD: f64 = 3600.0;
-
-/// Refuses a run of more control periods than [`MAX_TRACK_SAMPLES`] (or base integrations
-/// than [`MAX_TRACK_SUBSTEPS`]) before it starts: `--dt 1e-9` would otherwise run for hours
-/// and fill the memory with samples.
-fn check_samples(
-    scene: &SceneFile,
-    waypoints: &[Vector3<f64>],
-    config: &TrackerConfig<f64>,
-    hold: f64,
-) -> Result<(), CliError> {
-    let fail = |e: TrackError| core_error(scene, &e);
-    let mut total: u64 = 0;
-    for w in waypoints.windows(2) {
-        total += u64::from(
-            Segment::new(w[0], w[1], config.speed)
-                .map_err(fail)?
-                .steps(config.dt),
-        );
-    }
-    if let Some(goal) = waypoints.last() {
-        total += u64::from(Segment::hold(*goal, hold).map_err(fail)?.steps(config.dt));
-    }
-    if total > MAX_TRACK_SAMPLES {
-        return Err(CliError::input(format!(
-            "{}: tracking its path at {} m/s in periods of {} s with a {} s hold takes {total} \
-             control periods, more than the {MAX_TRACK_SAMPLES} allowed: raise --dt or --speed, \
-             or shorten --hold",
-            scene.path.display(),
-            config.speed,
-            config.dt,
-            hold
-        )));
-    }
-    let integrations = total.saturating_mul(u64::from(config.substeps));
-    if integrations > MAX_TRACK_SUBSTEPS {
-        return Err(CliError::input(format!(
-            "{}: {total} control periods of {} base sub-steps are {integrations} integrations, \
-             more than the {MAX_TRACK_SUBSTEPS} allowed: lower --substeps",
-            scene.path.display(),
-            config.substeps
-        )));
-    }
-    Ok(())
-}
-
 /// Runs `track`.
 pub fn run(a: &TrackArgs) -> Result<Finished<TrackReport>, CliError> {
-    check_options(a)?;
+    bounds::check_options(a)?;
     if let Some(csv) = &a.csv {
         files::check_output_file(csv)?;
         let model = a
@@ -647,86 +494,6 @@ pub fn run(a: &TrackArgs) -> Result<Finished<TrackReport>, CliError> {
         csv: a.csv.as_ref().map(|p| p.display().to_string()),
     };
     Ok(Finished { report, files })
-}
-
-impl Report for TrackReport {
-    fn text(&self) -> String {
-        let (s, w) = (&self.summary, &self.workspace);
-        let mut text = String::new();
-        let _ = writeln!(
-            text,
-            "scene      {} ({} path, seed {}, {} waypoints, {:.3} m long)",
-            self.scene,
-            self.algorithm,
-            self.seed,
-            self.waypoints.len(),
-            self.path_length_m
-        );
-        let _ = writeln!(
-            text,
-            "workspace  {} m/unit, origin [{:.3}, {:.3}, {:.3}] m{}; waypoints {:.3}-{:.3} m from the shoulder (reach {:.3} m)",
-            w.scale,
-            w.origin[0],
-            w.origin[1],
-            w.origin[2],
-            if w.explicit { "" } else { " (default)" },
-            self.reach.min_distance_m,
-            self.reach.max_distance_m,
-            self.reach.reach_m
-        );
-        let qs: Vec<String> = self
-            .initial_q
-            .iter()
-            .map(|x| format!("{:.1}", x.to_degrees()))
-            .collect();
-        let _ = writeln!(
-            text,
-            "initial q  [{}] deg ({} iterations, base held)",
-            qs.join(", "),
-            self.initial_solve_iterations
-        );
-        let _ = writeln!(
-            text,
-            "run        {:.2} s, {} samples at {} s, peak speed {} m/s",
-            s.duration_s, s.samples, self.dt_s, self.speed_m_s
-        );
-        let _ = writeln!(
-            text,
-            "error      max {:.3e} m along the path, {:.3e} m at the end",
-            s.max_position_error_m, s.final_position_error_m
-        );
-        let _ = writeln!(
-            text,
-            "joints     min limit margin {:.2} deg (joint {}), max rate {:.4} rad/s, rate-limited {} / guarded {} samples",
-            s.min_joint_limit_margin_deg,
-            s.min_margin_joint,
-            s.max_joint_rate,
-            s.rate_limited_samples,
-            s.guarded_samples
-        );
-        let _ = writeln!(
-            text,
-            "base       attitude drift {:.4} deg (max {:.4}), position drift {:.4} m",
-            s.base_attitude_drift_deg, s.max_base_attitude_drift_deg, s.base_position_drift_m
-        );
-        let _ = writeln!(
-            text,
-            "momentum   max residual {:.2e} of scale (P {:.3e} kg m/s, L {:.3e} kg m^2/s); system CoM drift {:.2e} m",
-            s.max_momentum_residual, s.momentum_scale[0], s.momentum_scale[1], s.com_drift_m
-        );
-        let _ = writeln!(
-            text,
-            "damping    min manipulability {:.4} m^3, damped {} samples",
-            s.min_manipulability, s.damped_samples
-        );
-        if let Some(p) = &self.csv {
-            let _ = writeln!(text, "trajectory {p}");
-        }
-        for f in self.plots.iter().flatten() {
-            let _ = writeln!(text, "plot       {f}");
-        }
-        text
-    }
 }
 
 /// Draws the run as `DIR/STEM-track.{svg,png}` (as `format` asks) into `files`.

@@ -13,10 +13,14 @@
 //! after its scene's `name` (which the scene loader restricts to a plain file name), two
 //! scenes with one name are refused, and `--bless` writes every golden file or none.
 
+mod golden;
+
+pub use golden::Golden;
+
 use crate::cli::CommonFlags;
 use crate::error::CliError;
 use crate::files::{self, Outputs};
-use crate::limits::{self, MAX_GOLDEN_BYTES, MAX_SCENES};
+use crate::limits::{self, MAX_SCENES};
 use crate::output::{Finished, Report};
 use crate::planner::{Prepared, Request, run as run_plan};
 use crate::scene_file::SceneFile;
@@ -25,7 +29,6 @@ use rayon::prelude::*;
 use serde::Serialize;
 use spacearm_core::colony::ColonyConfig;
 use spacearm_core::params::{Algorithm, KernelKind, Preset};
-use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -133,7 +136,7 @@ pub fn run(a: &VerifyArgs) -> Result<Finished<VerifyReport>, CliError> {
             files.add(e.golden.clone(), golden_text(&lines).into_bytes());
             ("blessed", 0)
         } else {
-            ("ok", compare_golden(&e.golden, &lines, a.seeds)?)
+            ("ok", Golden::load(&e.golden)?.compare(&lines, a.seeds)?)
         };
         scenes.push(SceneStatus {
             scene: e.name.clone(),
@@ -300,79 +303,4 @@ fn golden_text(lines: &[String]) -> String {
         "# golden results: heuristic method kernel preset seed length hash (written by host-sim verify --bless)\n{}\n",
         lines.join("\n")
     )
-}
-
-/// A golden line split into its key (the first five fields: what ran) and its result.
-fn split_line(line: &str) -> Option<(String, String, u64)> {
-    let fields: Vec<&str> = line.split_whitespace().collect();
-    let [h, m, k, p, seed, length, hash] = fields.as_slice() else {
-        return None;
-    };
-    let seed: u64 = seed.parse().ok()?;
-    Some((
-        format!("{h} {m} {k} {p} {seed}"),
-        format!("{length} {hash}"),
-        seed,
-    ))
-}
-
-/// Compares the runs' lines with the golden file at `path`: every run needs its golden line
-/// with the same result; golden lines of seeds above `seeds` are not checked (their count is
-/// returned), any other golden line must belong to a run.
-fn compare_golden(path: &Path, lines: &[String], seeds: u64) -> Result<usize, CliError> {
-    if !path.is_file() {
-        return Err(CliError::failed(format!(
-            "{}: cannot read golden file (no such file); run host-sim verify --bless",
-            path.display()
-        )));
-    }
-    let text = files::read_text(path, MAX_GOLDEN_BYTES, "a golden file")?;
-    let mut golden: BTreeMap<String, (usize, String, u64)> = BTreeMap::new();
-    for (n, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.starts_with('#') || line.is_empty() {
-            continue;
-        }
-        let (key, result, seed) = split_line(line).ok_or_else(|| {
-            CliError::input(format!(
-                "{}:{}: not a golden line `heuristic method kernel preset seed length hash`",
-                path.display(),
-                n + 1
-            ))
-        })?;
-        if golden.insert(key.clone(), (n + 1, result, seed)).is_some() {
-            return Err(CliError::input(format!(
-                "{}:{}: a second golden line for `{key}`",
-                path.display(),
-                n + 1
-            )));
-        }
-    }
-    for line in lines {
-        let (key, result, _) =
-            split_line(line).ok_or_else(|| CliError::internal(format!("golden line `{line}`")))?;
-        match golden.remove(&key) {
-            Some((_, g, _)) if g == result => {}
-            Some((n, g, _)) => {
-                return Err(CliError::failed(format!(
-                    "{}:{n}: result changed: expected `{key} {g}`, got `{line}`",
-                    path.display()
-                )));
-            }
-            None => {
-                return Err(CliError::failed(format!(
-                    "{}: missing golden line for `{line}`; run host-sim verify --bless",
-                    path.display()
-                )));
-            }
-        }
-    }
-    // What is left matched no run: lines of higher seeds are fine, anything else is not.
-    if let Some((key, (n, _, _))) = golden.iter().find(|(_, (_, _, seed))| *seed <= seeds) {
-        return Err(CliError::failed(format!(
-            "{}:{n}: golden line `{key}` matches no run",
-            path.display()
-        )));
-    }
-    Ok(golden.len())
 }
