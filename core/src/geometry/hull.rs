@@ -13,6 +13,9 @@ use heapless::Vec;
 pub const MAX_VERTICES: usize = 16;
 /// Most faces a hull of [`MAX_VERTICES`] vertices can have (Euler: 2V − 4).
 pub const MAX_FACES: usize = 2 * MAX_VERTICES - 4;
+/// Smallest extent of an obstacle's vertices: a thousand times the hull's absolute
+/// tolerance floor (`1e-12`), below which distinct vertices would count as duplicates.
+pub const MIN_EXTENT: f64 = 1e-9;
 
 /// Why a vertex list is not a usable convex obstacle.
 #[non_exhaustive]
@@ -24,6 +27,11 @@ pub enum HullError {
     TooManyVertices,
     /// A coordinate is NaN or infinite.
     NonFinite,
+    /// A coordinate is beyond [`super::MAX_COORDINATE`] in magnitude.
+    OutOfRange,
+    /// The vertices span less than [`MIN_EXTENT`]: below the hull's resolution, where every
+    /// vertex would be a "duplicate" of the first.
+    TooSmall,
     /// Two vertices coincide (within the tolerance); the index is the later one.
     DuplicateVertex(u8),
     /// All vertices lie in one plane (or on one line): the hull has no volume.
@@ -38,6 +46,15 @@ impl fmt::Display for HullError {
             HullError::TooFewVertices => write!(f, "fewer than 4 vertices"),
             HullError::TooManyVertices => write!(f, "more than {MAX_VERTICES} vertices"),
             HullError::NonFinite => write!(f, "a vertex coordinate is NaN or infinite"),
+            HullError::OutOfRange => write!(
+                f,
+                "a vertex coordinate is beyond ±{:e}, where the hull arithmetic loses its precision",
+                super::MAX_COORDINATE
+            ),
+            HullError::TooSmall => write!(
+                f,
+                "the vertices span less than {MIN_EXTENT:e}: too small for the hull's resolution"
+            ),
             HullError::DuplicateVertex(i) => write!(f, "vertex {i} duplicates an earlier vertex"),
             HullError::Coplanar => write!(f, "all vertices are coplanar: no volume"),
             HullError::TooManyFaces => write!(f, "more faces than a convex hull can have"),
@@ -100,9 +117,15 @@ fn checked_vertices(
     if !input.iter().all(super::is_finite3) {
         return Err(HullError::NonFinite);
     }
+    if !input.iter().all(super::in_range3) {
+        return Err(HullError::OutOfRange);
+    }
     for p in input {
         // Cannot fail: input.len() <= MAX_VERTICES was checked above.
         out.push(vec3(*p)).map_err(|_| HullError::TooManyVertices)?;
+    }
+    if extent(out) < MIN_EXTENT {
+        return Err(HullError::TooSmall);
     }
     let tol = tolerance(out);
     for (i, a) in out.iter().enumerate() {
@@ -113,11 +136,16 @@ fn checked_vertices(
     Ok(())
 }
 
-/// Absolute tolerance: 1e-9 of the vertex set's extent (at least 1e-12).
-fn tolerance(vertices: &[Vec3]) -> f64 {
+/// Extent of the vertex set's bounding box.
+fn extent(vertices: &[Vec3]) -> f64 {
     let mut b = super::Aabb::empty();
     vertices.iter().for_each(|v| b.grow(v));
-    (b.extent() * 1e-9).max(1e-12)
+    b.extent()
+}
+
+/// Absolute tolerance: 1e-9 of the vertex set's extent (at least 1e-12).
+fn tolerance(vertices: &[Vec3]) -> f64 {
+    (extent(vertices) * 1e-9).max(1e-12)
 }
 
 fn triple_plane(v: &[Vec3], idx: [usize; 3]) -> Option<Plane> {

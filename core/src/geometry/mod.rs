@@ -9,8 +9,21 @@ mod hull;
 mod polyhedron;
 
 pub use aabb::Aabb;
-pub use hull::{HullError, MAX_FACES, MAX_VERTICES};
+pub use hull::{HullError, MAX_FACES, MAX_VERTICES, MIN_EXTENT};
 pub use polyhedron::{ConvexPolyhedron, Plane};
+
+/// Largest coordinate magnitude the geometry takes (scene units). Below it no product the
+/// geometry forms (a squared norm, a cross product of differences, a tolerance) can overflow
+/// `f64` or lose the small distances the tolerances of the scene (`1e-9` of its extent) and
+/// of a hull (`1e-9` of its extent, at least `1e-12`) are made of; near `1e154` a cross
+/// product overflows, and coordinates of `1e300` used to be refused as "coplanar".
+pub const MAX_COORDINATE: f64 = 1e12;
+
+/// True when every component is finite and within [`MAX_COORDINATE`] in magnitude.
+#[inline]
+pub fn in_range3(p: &[f64; 3]) -> bool {
+    p.iter().all(|c| c.abs() <= MAX_COORDINATE)
+}
 
 /// A point or vector in the scene's world frame.
 pub type Vec3 = nalgebra::Vector3<f64>;

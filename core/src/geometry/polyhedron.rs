@@ -294,4 +294,27 @@ mod tests {
         let many = [[0.0; 3]; 17];
         assert_eq!(ConvexPolyhedron::from_vertices(&many), Err(TooManyVertices));
     }
+
+    #[test]
+    fn huge_and_tiny_vertex_sets_are_refused_for_what_they_are() {
+        use HullError::*;
+        let tet = |s: f64, o: f64| [[o, o, o], [o + s, o, o], [o, o + s, o], [o, o, o + s]];
+        // Before: "all vertices are coplanar" (the cross products overflowed) and "vertex 1
+        // duplicates an earlier vertex" (every vertex within the 1e-12 floor).
+        assert_eq!(
+            ConvexPolyhedron::from_vertices(&tet(2e300, -1e300)),
+            Err(OutOfRange)
+        );
+        assert_eq!(
+            ConvexPolyhedron::from_vertices(&tet(1.0, 2e12)),
+            Err(OutOfRange)
+        );
+        assert_eq!(
+            ConvexPolyhedron::from_vertices(&tet(1e-14, 5.0)),
+            Err(TooSmall)
+        );
+        // At the bounds: a tetrahedron of side 1e-9, and one reaching 1e12.
+        assert!(ConvexPolyhedron::from_vertices(&tet(1e-9, 0.0)).is_ok());
+        assert!(ConvexPolyhedron::from_vertices(&tet(1e11, 9e11)).is_ok());
+    }
 }
