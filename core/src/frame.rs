@@ -22,6 +22,9 @@ pub enum FrameError {
     GoalOffGrid,
     /// The grid would have more than 2³² points: no capacity could hold it.
     GridTooLarge,
+    /// The main axis holds a single plane (frame `"x"`): the start and the goal need a plane
+    /// each.
+    SinglePlane,
 }
 
 impl fmt::Display for FrameError {
@@ -30,6 +33,10 @@ impl fmt::Display for FrameError {
             FrameError::StartOffGrid => "grid.start: not a grid point of plane 0",
             FrameError::GoalOffGrid => "grid.goal: not a grid point of the last plane",
             FrameError::GridTooLarge => "grid.spacing: the grid would exceed 2^32 points",
+            FrameError::SinglePlane => {
+                "grid.spacing: the main axis holds a single plane; the start and the goal need \
+                 a plane each"
+            }
         })
     }
 }
@@ -148,6 +155,9 @@ fn x_frame(p: &SceneParams) -> Result<Frame, FrameError> {
         count((lo[2], hi[2], h[2]))?,
     ];
     check_total(dims)?;
+    if dims[0] < 2 {
+        return Err(FrameError::SinglePlane);
+    }
     // Grid index of coordinate `x` on an axis starting at `lo` with step `h` and `n` points;
     // `fixed` forces the index (the start's and the goal's plane).
     let snap = |x: f64, lo: f64, h: f64, n: u32, fixed: Option<u32>| -> Option<u32> {

@@ -267,3 +267,101 @@ fn a_grid_too_large_for_the_capacity_is_a_typed_error() {
     assert!(grid.build(&paper, Heuristic::Ratio).is_ok());
     assert!(grid.is_reachable());
 }
+
+/// Issue 16: numbers whose arithmetic overflows or loses the tolerances are refused as what
+/// they are (before: "start equals the goal" when |S − G| overflowed to infinity, "coplanar"
+/// when the hull's cross products did, "duplicates" for vertices below the hull's floor).
+#[test]
+fn huge_and_tiny_numbers_are_refused_for_what_they_are() {
+    use SceneField::*;
+    type Edit = fn(&mut SceneParams);
+    let cases: [(Edit, SceneError); 7] = [
+        (|p| p.bounds_min[0] = -1e13, SceneError::OutOfRange(Bounds)),
+        (
+            |p| p.bounds_max = [1e308; 3],
+            SceneError::OutOfRange(Bounds),
+        ),
+        (|p| p.spacing[1] = 1e13, SceneError::OutOfRange(Spacing)),
+        (|p| p.clearance = 1e300, SceneError::OutOfRange(Clearance)),
+        (|p| p.start[0] = -1e300, SceneError::OutOfRange(Start)),
+        (|p| p.goal[2] = 1e13, SceneError::OutOfRange(Goal)),
+        // 1e-8 of (1 + 20) is the smallest spacing of the paper's box.
+        (|p| p.spacing[2] = 2e-7, SceneError::SpacingBelowResolution),
+    ];
+    for (f, want) in cases {
+        assert_eq!(with(f).err(), Some(want));
+    }
+    // A fine spacing well above the resolution is still a scene (its grid is another matter).
+    assert!(with(|p| p.spacing[2] = 1e-3).is_ok());
+    // The whole scene at the scale 1e308 (spacing 1e307): refused for its range, not as
+    // "start equals the goal".
+    let e = Scene::<1>::new_checked(
+        SceneParams {
+            bounds_min: [-1e308; 3],
+            bounds_max: [1e308; 3],
+            spacing: [1e307; 3],
+            start: [-1e308, 0.0, 0.0],
+            goal: [1e308, 0.0, 0.0],
+            clearance: 0.0,
+            ..PAPER_PARAMS
+        },
+        &[],
+    );
+    assert_eq!(e.err(), Some(SceneError::OutOfRange(Bounds)));
+    // A box of 1e-300 with a spacing of 1e-301: below the resolution.
+    let e = Scene::<1>::new_checked(
+        SceneParams {
+            bounds_min: [0.0; 3],
+            bounds_max: [1e-300; 3],
+            spacing: [1e-301; 3],
+            start: [0.0; 3],
+            goal: [1e-300, 0.0, 0.0],
+            clearance: 0.0,
+            ..PAPER_PARAMS
+        },
+        &[],
+    );
+    assert_eq!(e.err(), Some(SceneError::SpacingBelowResolution));
+    // Obstacles: 1e300 vertices and a tetrahedron of side 1e-14.
+    let far: [P3; 4] = [
+        [1e300, 1e300, 1e300],
+        [-1e300, 1e300, 1e300],
+        [1e300, -1e300, 1e300],
+        [1e300, 1e300, -1e300],
+    ];
+    let d = 1e-14;
+    let tiny: [P3; 4] = [
+        [5., 5., 5.],
+        [5. + d, 5., 5.],
+        [5., 5. + d, 5.],
+        [5., 5., 5. + d],
+    ];
+    assert_eq!(
+        with_obstacles(&[&far]).err(),
+        Some(SceneError::Obstacle(3, HullError::OutOfRange))
+    );
+    assert_eq!(
+        with_obstacles(&[&tiny]).err(),
+        Some(SceneError::Obstacle(3, HullError::TooSmall))
+    );
+}
+
+/// Issue 16: a main axis of one plane (start and goal on it) was reported as an unreachable
+/// goal by the grid build.
+#[test]
+fn a_single_plane_is_refused_as_such() {
+    let e = Scene::<1>::new_checked(
+        SceneParams {
+            bounds_min: [0.0; 3],
+            bounds_max: [10.0; 3],
+            spacing: [100.0, 1.0, 1.0],
+            start: [0.0; 3],
+            goal: [0.0, 5.0, 0.0],
+            clearance: 0.0,
+            ..PAPER_PARAMS
+        },
+        &[],
+    );
+    assert_eq!(e.err(), Some(SceneError::SinglePlane));
+    assert_eq!(SceneError::SinglePlane.field(), SceneField::Spacing);
+}

@@ -1,8 +1,8 @@
 //! Why a scene was refused, and which field of the scene file it is about.
 
 use crate::frame::FrameError;
-use crate::geometry::HullError;
-use crate::params::{MAX_OBSTACLES, MAX_OFFSETS};
+use crate::geometry::{HullError, MAX_COORDINATE};
+use crate::params::{MAX_OBSTACLES, MAX_OFFSETS, MIN_SPACING_TOLERANCES};
 use core::fmt;
 
 /// Which scene field an error is about; lets a file loader point at the right line.
@@ -45,6 +45,14 @@ impl fmt::Display for SceneField {
 pub enum SceneError {
     /// A number is NaN or infinite.
     NonFinite(SceneField),
+    /// A number is beyond [`MAX_COORDINATE`] in magnitude, where the scene's arithmetic
+    /// overflows or loses its tolerances.
+    OutOfRange(SceneField),
+    /// A spacing is below [`MIN_SPACING_TOLERANCES`] scene tolerances: the grid could not
+    /// tell neighbouring points apart.
+    SpacingBelowResolution,
+    /// The main axis holds a single plane (frame `"x"`).
+    SinglePlane,
     /// `bounds.min` is not strictly below `bounds.max` on some axis.
     InvertedBounds,
     /// A spacing is not strictly positive.
@@ -82,7 +90,8 @@ impl SceneError {
     pub fn field(&self) -> SceneField {
         use SceneError::*;
         match *self {
-            NonFinite(f) => f,
+            NonFinite(f) | OutOfRange(f) => f,
+            SpacingBelowResolution | SinglePlane => SceneField::Spacing,
             InvertedBounds => SceneField::Bounds,
             BadSpacing => SceneField::Spacing,
             EmptyWindow | WindowTooLarge => SceneField::Window,
@@ -101,6 +110,18 @@ impl fmt::Display for SceneError {
         use SceneError::*;
         match self {
             NonFinite(field) => write!(f, "{field}: a number is NaN or infinite"),
+            OutOfRange(field) => write!(
+                f,
+                "{field}: a number is beyond ±{MAX_COORDINATE:e}, where the scene's arithmetic \
+                 loses its precision"
+            ),
+            SpacingBelowResolution => write!(
+                f,
+                "grid.spacing: below the scene's resolution, {MIN_SPACING_TOLERANCES} times its \
+                 tolerance of 1e-9 × (1 + the bounds' largest side): grid points that close \
+                 cannot be told apart"
+            ),
+            SinglePlane => write!(f, "{}", FrameError::SinglePlane),
             InvertedBounds => write!(f, "grid.bounds: min must be below max on every axis"),
             BadSpacing => write!(f, "grid.spacing: every spacing must be positive"),
             EmptyWindow => write!(f, "grid.window: the window is empty (a component is 0)"),
@@ -111,7 +132,11 @@ impl fmt::Display for SceneError {
             NegativeClearance => write!(f, "grid.clearance: must not be negative"),
             StartOutOfBounds => write!(f, "grid.start: outside the world bounds"),
             GoalOutOfBounds => write!(f, "grid.goal: outside the world bounds"),
-            StartIsGoal => write!(f, "grid.start: equals the goal"),
+            StartIsGoal => write!(
+                f,
+                "grid.start: equals the goal (within the scene tolerance, 1e-9 × (1 + the \
+                 bounds' largest side))"
+            ),
             StartOffGrid => write!(f, "{}", FrameError::StartOffGrid),
             GoalOffGrid => write!(f, "{}", FrameError::GoalOffGrid),
             StartInObstacle(i) => write!(f, "grid.start: inside inflated obstacle[{i}]"),
@@ -131,6 +156,7 @@ impl From<FrameError> for SceneError {
             FrameError::StartOffGrid => SceneError::StartOffGrid,
             FrameError::GoalOffGrid => SceneError::GoalOffGrid,
             FrameError::GridTooLarge => SceneError::GridTooLarge,
+            FrameError::SinglePlane => SceneError::SinglePlane,
         }
     }
 }

@@ -2,8 +2,8 @@
 //! the endpoints against the bounds and the inflated obstacles.
 
 use super::{Scene, SceneError, SceneField};
-use crate::geometry::{is_finite3, vec3};
-use crate::params::{MAX_OFFSETS, SceneParams};
+use crate::geometry::{Aabb, MAX_COORDINATE, in_range3, is_finite3, vec3};
+use crate::params::{MAX_OFFSETS, MIN_SPACING_TOLERANCES, SceneParams};
 
 /// Every number finite and in range, the window within [`MAX_OFFSETS`].
 pub(super) fn check_numbers(p: &SceneParams) -> Result<(), SceneError> {
@@ -23,12 +23,26 @@ pub(super) fn check_numbers(p: &SceneParams) -> Result<(), SceneError> {
     if !is_finite3(&p.goal) {
         return Err(NonFinite(SceneField::Goal));
     }
+    let ranged = [
+        (in_range3(&p.bounds_min) && in_range3(&p.bounds_max), SceneField::Bounds),
+        (in_range3(&p.spacing), SceneField::Spacing),
+        (p.clearance.abs() <= MAX_COORDINATE, SceneField::Clearance),
+        (in_range3(&p.start), SceneField::Start),
+        (in_range3(&p.goal), SceneField::Goal),
+    ];
+    if let Some((_, field)) = ranged.iter().find(|(ok, _)| !ok) {
+        return Err(OutOfRange(*field));
+    }
     if p.bounds_min.iter().zip(&p.bounds_max).any(|(a, b)| a >= b) {
         return Err(InvertedBounds);
     }
     // Finite was checked above, so `<=` also catches nothing-but-zero and negatives.
     if p.spacing.iter().any(|h| *h <= 0.0) {
         return Err(BadSpacing);
+    }
+    let tol = Aabb::spanning(p.bounds_min, p.bounds_max).tolerance();
+    if p.spacing.iter().any(|h| *h < MIN_SPACING_TOLERANCES * tol) {
+        return Err(SpacingBelowResolution);
     }
     if p.window.contains(&0) {
         return Err(EmptyWindow);
