@@ -13,6 +13,7 @@ use crate::limits::MAX_INPUT_BYTES;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use spacearm_core::colony::ColonyConfig;
+use spacearm_core::geometry::vec3;
 use spacearm_core::params::{Choice, MainAxis, Preset, SceneParams};
 use spacearm_core::scene::{Scene, SceneError, SceneField};
 use spacearm_core::tracking::{Placement, TrackError};
@@ -212,6 +213,7 @@ impl SceneFile {
             .collect();
         let verts: Vec<&[[f64; 3]]> = vertex_lists.iter().map(Vec::as_slice).collect();
         let (preset, improved, seed) = colony_settings(path, &text, file.aco.as_ref())?;
+        let aco_span = file.aco.as_ref().map(Spanned::span);
         let name = file.name.get_ref().clone();
         if let Err(why) = check_name(&name) {
             let line = line_of(&text, file.name.span().start);
@@ -244,6 +246,13 @@ impl SceneFile {
         }
         let scene = Scene::new_checked(params, &verts)
             .map_err(|e| locator.field_error(e.field(), &e.to_string()))?;
+        // Once the scene is valid: the pheromone scale depends on |SG| (the grid's start and
+        // goal are these points, snapped within the scene tolerance).
+        let straight = (vec3(params.goal) - vec3(params.start)).norm();
+        if let Err(e) = improved.check_scale(straight) {
+            let line = aco_span.map(|span| line_of(&locator.text, span.start));
+            return Err(located(path, line, &format!("aco: {e}")));
+        }
         Ok(SceneFile {
             path: path.to_path_buf(),
             name,

@@ -305,3 +305,51 @@ fn best_path_points_are_world_points_of_the_grid() {
     assert_eq!(pts[0], [1.0, 4.0, 2.0]);
     assert_eq!(pts[20], [21.0, 14.0, 1.0]);
 }
+
+/// Issue 16: a deposit K whose pheromone scale K/|SG| leaves the range where the `f32`
+/// kernel's weights stay finite and normal, or a τ ratio below the fixed kernel's Q16 unit,
+/// is refused by `start` (before: K = 1e38 ran, and planned far from the optimum).
+#[test]
+fn pheromone_scales_the_kernels_cannot_hold_are_refused() {
+    let (_, grid) = bridge::small_grid(&paper_raw()).unwrap();
+    let straight = (grid.world(grid.goal()) - grid.world(grid.start())).norm();
+    let mut c: Box<SmallColonyOf<Float>> = Box::new(Colony::new());
+    let base = ColonyConfig::improved(Preset::Paper);
+    // |SG| = 22.38 on the paper scene: K/|SG| must be within [1e-20, 1e20].
+    for k in [1e38, 1e22, 1e-19, 1e-40] {
+        let cfg = ColonyConfig { deposit: k, ..base };
+        assert_eq!(
+            c.start(&*grid, &cfg, 1),
+            Err(ColonyError::Config(ConfigError::PheromoneScale)),
+            "K = {k}"
+        );
+        assert_eq!(cfg.validate_for(straight), Err(ConfigError::PheromoneScale));
+    }
+    for k in [1e-18, 1e21] {
+        let cfg = ColonyConfig { deposit: k, ..base };
+        assert!(c.start(&*grid, &cfg, 1).is_ok(), "K = {k}");
+    }
+    let classic = ColonyConfig {
+        deposit: 1e30,
+        ..ColonyConfig::classic()
+    };
+    assert_eq!(
+        c.start(&*grid, &classic, 1),
+        Err(ColonyError::Config(ConfigError::PheromoneScale))
+    );
+    for ratio in [1e-6, 1.0 / 65536.0] {
+        let cfg = ColonyConfig {
+            tau_min_ratio: ratio,
+            ..base
+        };
+        assert_eq!(
+            c.start(&*grid, &cfg, 1),
+            Err(ColonyError::Config(ConfigError::TauBounds))
+        );
+    }
+    let unit = ColonyConfig {
+        tau_min_ratio: 1.0 / 65535.0,
+        ..base
+    };
+    assert!(c.start(&*grid, &unit, 1).is_ok());
+}

@@ -26,6 +26,19 @@ const TUNED: ColonyConfig = ColonyConfig {
     ..PAPER
 };
 
+/// Smallest `tau_min_ratio` (and so `tau0_ratio`): one unit of the fixed kernel's Q16
+/// pheromone. A smaller ratio rounds to 0 there while the `f32` kernel keeps it, so the two
+/// kernels would run different colonies (issue 16).
+pub const MIN_TAU_RATIO: f64 = 1.0 / 65535.0;
+
+/// Range of the pheromone scale a run may have: τmax = K / |SG| for the improved colony, the
+/// steady state ants·Q / (ρ·|SG|) for the classic one. The `f32` kernel's weights stay
+/// finite up to about 1.4e27 (τ·η·f summed over 56 candidates) and its smallest detour
+/// weight normal down to τmax near 3e-24; these bounds keep eight orders of magnitude from
+/// either (before: K = 1e38 planned 32.62 on the paper scene, where K = 100 gives 27.25,
+/// with exit 0).
+pub const PHEROMONE_SCALE: [f64; 2] = [1e-20, 1e20];
+
 /// Every number a colony run depends on (with the seed and the grid).
 ///
 /// Pheromone is kept in `[τmin, τmax]` (SPEC §3). For the improved colony
@@ -46,12 +59,13 @@ pub struct ColonyConfig {
     pub local_decay: f64,
     /// Improved: global update ρ of eq. (12); classic: evaporation ρ. In (0, 1].
     pub rho: f64,
-    /// Improved: K of eq. (13); classic: the deposit constant Q. Positive.
+    /// Improved: K of eq. (13); classic: the deposit constant Q. Positive, and on a grid the
+    /// pheromone scale it makes must lie in [`PHEROMONE_SCALE`] ([`ColonyConfig::check_scale`]).
     pub deposit: f64,
-    /// Improved: τ0 / τmax, in (0, 1]. Both presets start low (0.01) so that the first
-    /// global update makes the best path stand out against unvisited points.
+    /// Improved: τ0 / τmax, in [[`MIN_TAU_RATIO`], 1]. Both presets start low (0.01) so that
+    /// the first global update makes the best path stand out against unvisited points.
     pub tau0_ratio: f64,
-    /// Improved: τmin / τmax, in (0, 1].
+    /// Improved: τmin / τmax, in [[`MIN_TAU_RATIO`], `tau0_ratio`].
     pub tau_min_ratio: f64,
     /// Classic: α, the pheromone exponent (only 1 is supported: Ant System's standard value).
     pub alpha: u8,
@@ -119,6 +133,28 @@ impl ColonyConfig {
         }
     }
 
+    /// [`ColonyConfig::validate`], then [`ColonyConfig::check_scale`]: everything a run on
+    /// a grid whose start and goal are `straight` apart needs.
+    pub fn validate_for(&self, straight: f64) -> Result<(), ConfigError> {
+        self.validate()?;
+        self.check_scale(straight)
+    }
+
+    /// The pheromone scale for a start–goal distance of `straight` must lie in
+    /// [`PHEROMONE_SCALE`].
+    pub fn check_scale(&self, straight: f64) -> Result<(), ConfigError> {
+        let scale = match self.algorithm {
+            Algorithm::Classic => f64::from(self.ants) * self.deposit / (self.rho * straight),
+            // The improved colony (the optimum is no colony: `validate` refuses it).
+            _ => self.deposit / straight,
+        };
+        let [lo, hi] = PHEROMONE_SCALE;
+        if !(scale >= lo && scale <= hi) {
+            return Err(ConfigError::PheromoneScale);
+        }
+        Ok(())
+    }
+
     /// Checks every number against its documented range.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let unit = |x: f64| (0.0..=1.0).contains(&x);
@@ -143,8 +179,9 @@ impl ColonyConfig {
                 if !unit(self.local_decay) {
                     return Err(ConfigError::LocalDecay);
                 }
-                if !pos_unit(self.tau0_ratio)
-                    || !pos_unit(self.tau_min_ratio)
+                let ratio = |x: f64| (MIN_TAU_RATIO..=1.0).contains(&x);
+                if !ratio(self.tau0_ratio)
+                    || !ratio(self.tau_min_ratio)
                     || self.tau_min_ratio > self.tau0_ratio
                 {
                     return Err(ConfigError::TauBounds);
@@ -180,7 +217,7 @@ pub enum ConfigError {
     Rho,
     /// `deposit` not finite and positive.
     Deposit,
-    /// Need 0 < τmin/τmax <= τ0/τmax <= 1.
+    /// Need 1/65535 <= τmin/τmax <= τ0/τmax <= 1.
     TauBounds,
     /// Only α = 1 is supported.
     Alpha,
@@ -188,6 +225,8 @@ pub enum ConfigError {
     Beta,
     /// The algorithm is [`Algorithm::Optimal`], which no colony runs.
     NotAColony,
+    /// The pheromone scale is outside [`PHEROMONE_SCALE`].
+    PheromoneScale,
 }
 
 impl fmt::Display for ConfigError {
@@ -199,10 +238,18 @@ impl fmt::Display for ConfigError {
             ConfigError::LocalDecay => "local_decay must be in [0, 1]",
             ConfigError::Rho => "rho must be in (0, 1]",
             ConfigError::Deposit => "deposit (K or Q) must be finite and positive",
-            ConfigError::TauBounds => "need 0 < tau_min_ratio <= tau0_ratio <= 1",
+            ConfigError::TauBounds => {
+                "need 1/65535 <= tau_min_ratio <= tau0_ratio <= 1 (1/65535: the fixed kernel's \
+                 pheromone unit)"
+            }
             ConfigError::Alpha => "alpha must be 1",
             ConfigError::Beta => "beta must be at most 8",
             ConfigError::NotAColony => "the optimal planner is not an ant colony",
+            ConfigError::PheromoneScale => {
+                "the pheromone scale (K / |SG|, for the classic colony ants * Q / (rho * |SG|)) \
+                 must be within [1e-20, 1e20], where the f32 kernel's weights stay finite and \
+                 normal"
+            }
         };
         f.write_str(s)
     }

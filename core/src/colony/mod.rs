@@ -26,7 +26,7 @@ mod walk;
 mod wheel;
 
 pub use crate::params::{Algorithm, Preset};
-pub use config::{ColonyConfig, ConfigError};
+pub use config::{ColonyConfig, ConfigError, MIN_TAU_RATIO, PHEROMONE_SCALE};
 pub use error::{Best, ColonyError, Progress};
 pub use kernel::{Fixed, Float, Kernel, Prepared};
 #[cfg(feature = "reference-walk")]
@@ -130,6 +130,8 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         self.state = State::Idle;
         config.validate().map_err(ColonyError::Config)?;
         let frame = grid.frame().ok_or(ColonyError::GridNotBuilt)?;
+        let straight = (frame.world(frame.goal()) - frame.world(frame.start())).norm();
+        config.check_scale(straight).map_err(ColonyError::Config)?;
         if !grid.is_reachable() {
             return Err(ColonyError::Unreachable);
         }
@@ -143,7 +145,6 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         if moves > N || frame.len() as usize > P {
             return Err(ColonyError::GridTooLarge);
         }
-        let straight = (frame.world(frame.goal()) - frame.world(frame.start())).norm();
         self.consts = K::prepare(config, straight, grid.offsets());
         let tau0 = K::tau0(&self.consts);
         self.tau.iter_mut().for_each(|t| *t = tau0);

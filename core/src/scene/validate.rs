@@ -24,7 +24,10 @@ pub(super) fn check_numbers(p: &SceneParams) -> Result<(), SceneError> {
         return Err(NonFinite(SceneField::Goal));
     }
     let ranged = [
-        (in_range3(&p.bounds_min) && in_range3(&p.bounds_max), SceneField::Bounds),
+        (
+            in_range3(&p.bounds_min) && in_range3(&p.bounds_max),
+            SceneField::Bounds,
+        ),
         (in_range3(&p.spacing), SceneField::Spacing),
         (p.clearance.abs() <= MAX_COORDINATE, SceneField::Clearance),
         (in_range3(&p.start), SceneField::Start),
