@@ -604,3 +604,66 @@ fn model_validation_rejects_unphysical_models() {
     q[2] = f64::NAN;
     assert!(m.evaluate(&BasePose::identity(), &q).is_err());
 }
+
+/// Issue 16: numbers where the kinematics means nothing or overflows are refused by the
+/// model, naming the part (before: lengths near 1e308 passed, `host-sim model` printed the
+/// model and `track` blamed the scene file; a subnormal base mass passed).
+#[test]
+fn model_validation_rejects_numbers_out_of_range() {
+    let good = *reference_model().params();
+    let check = |f: &dyn Fn(&mut ModelParams<f64>), want: ModelError| {
+        let mut p = good;
+        f(&mut p);
+        assert_eq!(Model::new_checked(p).err(), Some(want));
+    };
+    check(
+        &|p| p.dh[2].d = 1e308,
+        ModelError::LengthOutOfRange(Part::Dh(3)),
+    );
+    check(
+        &|p| p.dh[0].a = -2e3,
+        ModelError::LengthOutOfRange(Part::Dh(1)),
+    );
+    check(
+        &|p| p.dh[6].alpha = 1e10,
+        ModelError::AngleOutOfRange(Part::Dh(7)),
+    );
+    check(
+        &|p| p.base_to_joint1.position.z = 1e300,
+        ModelError::LengthOutOfRange(Part::Mount),
+    );
+    check(
+        &|p| p.tool.x = 1e4,
+        ModelError::LengthOutOfRange(Part::Tool),
+    );
+    check(
+        &|p| p.limits[3].upper = 1e308,
+        ModelError::AngleOutOfRange(Part::Limit(4)),
+    );
+    check(
+        &|p| p.base.mass = 5e-324,
+        ModelError::MassOutOfRange(Body::Base),
+    );
+    check(
+        &|p| p.links[4].mass = 1e12,
+        ModelError::MassOutOfRange(Body::Link(5)),
+    );
+    check(
+        &|p| p.base.inertia = Matrix3::identity() * 1e-310,
+        ModelError::InertiaOutOfRange(Body::Base),
+    );
+    check(
+        &|p| p.links[1].inertia = Matrix3::identity() * 1e16,
+        ModelError::InertiaOutOfRange(Body::Link(2)),
+    );
+    check(
+        &|p| p.links[6].com.y = -1e5,
+        ModelError::LengthOutOfRange(Part::Body(Body::Link(7))),
+    );
+    // The bounds themselves are accepted, and in f32 too.
+    let mut p = good;
+    p.links[4].mass = 1e9;
+    p.dh[2].d = 1e3;
+    let m = Model::new_checked(p).expect("at the bounds");
+    assert!(m.cast::<f32>().is_ok());
+}

@@ -40,7 +40,8 @@ pub use dls::{DampingRule, DlsError, DlsSolution, damped_least_squares};
 pub use forward::{BasePose, ForwardKinematics, Frame};
 pub use generalized::{KinematicState, KinematicsError};
 pub use model::{
-    BaseInertia, Body, JointLimit, LinkInertia, Model, ModelError, ModelParams, Mount, Part,
+    BaseInertia, Body, JointLimit, LinkInertia, MASS_RANGE, MAX_ANGLE, MAX_INERTIA, MAX_LENGTH,
+    MIN_BASE_INERTIA, Model, ModelError, ModelParams, Mount, Part,
 };
 pub use momentum::MomentumMatrices;
 

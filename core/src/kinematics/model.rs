@@ -110,7 +110,29 @@ pub enum ModelError {
     MountNotRotation,
     /// Joint limits are not `lower < upper`.
     BadJointLimits(u8),
+    /// A length of the part is beyond [`MAX_LENGTH`].
+    LengthOutOfRange(Part),
+    /// An angle of the part is beyond [`MAX_ANGLE`].
+    AngleOutOfRange(Part),
+    /// The body's mass is outside [`MASS_RANGE`].
+    MassOutOfRange(Body),
+    /// An inertia entry of the body is beyond [`MAX_INERTIA`], or (the base) a diagonal
+    /// entry is below [`MIN_BASE_INERTIA`].
+    InertiaOutOfRange(Body),
 }
+
+/// Largest length of a model (m): DH `a` and `d`, the mount position, link centres of mass
+/// and the tool. Beyond it the arm is not an arm, and near `1e308` the forward kinematics
+/// overflows (`model` then printed the model and `track` blamed the scene file).
+pub const MAX_LENGTH: f64 = 1e3;
+/// Largest angle of a model (rad): DH `alpha` and offsets, joint limits (159 turns).
+pub const MAX_ANGLE: f64 = 1e3;
+/// Range of every mass (kg): no subnormal or astronomical body.
+pub const MASS_RANGE: [f64; 2] = [1e-6, 1e9];
+/// Largest inertia entry (kg·m²): the largest mass at the largest length.
+pub const MAX_INERTIA: f64 = 1e15;
+/// Smallest diagonal entry of the base inertia (kg·m²): Hb must stay well conditioned.
+pub const MIN_BASE_INERTIA: f64 = 1e-9;
 
 impl fmt::Display for Body {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -146,6 +168,22 @@ impl fmt::Display for ModelError {
             Self::BaseInertiaSingular => f.write_str("base inertia is not positive-definite"),
             Self::MountNotRotation => f.write_str("base_to_joint1 rotation is not a rotation"),
             Self::BadJointLimits(i) => write!(f, "joint {i} limits need lower < upper"),
+            Self::LengthOutOfRange(p) => {
+                write!(f, "a length in {p} is beyond ±{MAX_LENGTH:e} m")
+            }
+            Self::AngleOutOfRange(p) => {
+                write!(f, "an angle in {p} is beyond ±{MAX_ANGLE:e} rad")
+            }
+            Self::MassOutOfRange(b) => write!(
+                f,
+                "mass of {b} must be within [{:e}, {:e}] kg",
+                MASS_RANGE[0], MASS_RANGE[1]
+            ),
+            Self::InertiaOutOfRange(b) => write!(
+                f,
+                "inertia of {b} needs entries within ±{MAX_INERTIA:e} kg·m² (and, for the \
+                 base, diagonal entries of at least {MIN_BASE_INERTIA:e})"
+            ),
         }
     }
 }
@@ -201,6 +239,54 @@ fn check_inertia<T: RealField + Copy>(i: &Matrix3<T>, body: Body) -> Result<(), 
     } else {
         Err(ModelError::InertiaNotPhysical(body))
     }
+}
+
+/// The ranges of a model whose other checks passed (issue 16): lengths, angles, masses and
+/// inertias where the kinematics means something and cannot overflow.
+fn check_ranges<T: RealField + Copy>(p: &ModelParams<T>) -> Result<(), ModelError> {
+    let within = |x: T, limit: f64| x.abs() <= c(limit);
+    let lengths = |v: &Vector3<T>| v.iter().all(|x| within(*x, MAX_LENGTH));
+    for (row, n) in p.dh.iter().zip(1u8..) {
+        if !(within(row.a, MAX_LENGTH) && within(row.d, MAX_LENGTH)) {
+            return Err(ModelError::LengthOutOfRange(Part::Dh(n)));
+        }
+        if !(within(row.alpha, MAX_ANGLE) && within(row.theta_offset, MAX_ANGLE)) {
+            return Err(ModelError::AngleOutOfRange(Part::Dh(n)));
+        }
+    }
+    if !lengths(&p.base_to_joint1.position) {
+        return Err(ModelError::LengthOutOfRange(Part::Mount));
+    }
+    if !lengths(&p.tool) {
+        return Err(ModelError::LengthOutOfRange(Part::Tool));
+    }
+    for (lim, n) in p.limits.iter().zip(1u8..) {
+        if !(within(lim.lower, MAX_ANGLE) && within(lim.upper, MAX_ANGLE)) {
+            return Err(ModelError::AngleOutOfRange(Part::Limit(n)));
+        }
+    }
+    let bodies = core::iter::once((Body::Base, p.base.mass, &p.base.inertia)).chain(
+        p.links
+            .iter()
+            .zip(1u8..)
+            .map(|(l, n)| (Body::Link(n), l.mass, &l.inertia)),
+    );
+    for (body, mass, inertia) in bodies {
+        if !(mass >= c(MASS_RANGE[0]) && mass <= c(MASS_RANGE[1])) {
+            return Err(ModelError::MassOutOfRange(body));
+        }
+        let base_ok =
+            body != Body::Base || inertia.diagonal().iter().all(|x| *x >= c(MIN_BASE_INERTIA));
+        if !(base_ok && inertia.iter().all(|x| within(*x, MAX_INERTIA))) {
+            return Err(ModelError::InertiaOutOfRange(body));
+        }
+    }
+    for (link, n) in p.links.iter().zip(1u8..) {
+        if !lengths(&link.com) {
+            return Err(ModelError::LengthOutOfRange(Part::Body(Body::Link(n))));
+        }
+    }
+    Ok(())
 }
 
 impl<T: RealField + Copy> Model<T> {
@@ -259,6 +345,7 @@ impl<T: RealField + Copy> Model<T> {
                 return Err(ModelError::BadJointLimits(n));
             }
         }
+        check_ranges(&params)?;
         let sin_alpha = params.dh.map(|r| r.alpha.sin());
         let cos_alpha = params.dh.map(|r| r.alpha.cos());
         let total_mass = params
