@@ -45,6 +45,12 @@ pub use model::{
 };
 pub use momentum::MomentumMatrices;
 
+/// Largest inertial coordinate a position (of the base, of a placed scene's origin) may have
+/// (m). J* does not depend on where the base is; measured against the base at the origin it
+/// differs by 7e-11 at 1e6 m, 5e-8 at 1e9 m and 1e-4 at 1e12 m, and at 1e300 m the
+/// end-effector's offset of about a metre is lost entirely.
+pub const MAX_INERTIAL_POSITION: f64 = 1e6;
+
 /// Number of joints (and of links) of the arm.
 pub const JOINTS: usize = 7;
 

@@ -44,7 +44,7 @@ pub use integrate::{advance, exp_map};
 pub use limits::{LimitMargin, guard_angles, limit_margin, scale_rates, secondary_rates};
 pub use profile::Segment;
 pub use tracker::{Sample, Tracker, TrackerConfig};
-pub use workspace::{Placement, ReachReport, check_reach, reach_bound, shoulder};
+pub use workspace::{Placement, ReachReport, SCALE_RANGE, check_reach, reach_bound, shoulder};
 
 /// 3×7 matrix: the position rows of a Jacobian.
 pub type PositionJacobian<T> = SMatrix<T, 3, JOINTS>;

@@ -19,7 +19,11 @@
 use nalgebra::{Matrix3, RealField, Vector3};
 
 use super::{TrackError, to_f32};
-use crate::kinematics::{BasePose, JointVector, Model, c};
+use crate::kinematics::{BasePose, JointVector, MAX_INERTIAL_POSITION, Model, c};
+
+/// Range of a placement's scale (m per scene unit): no subnormal or overflowing scale; a
+/// scene's coordinates are at most `1e12` ([`crate::geometry::MAX_COORDINATE`]).
+pub const SCALE_RANGE: [f64; 2] = [1e-12, 1e12];
 
 /// Scale and pose of a scene in the inertial frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,19 +34,23 @@ pub struct Placement<T: nalgebra::Scalar> {
 }
 
 impl<T: RealField + Copy> Placement<T> {
-    /// A placement with `scale` metres per scene unit, the scene origin at `origin` (m,
-    /// inertial) and the scene axes rotated by `rotation` (scene to inertial, proper
-    /// orthonormal within `1e-6`).
+    /// A placement with `scale` metres per scene unit (in [`SCALE_RANGE`]), the scene origin
+    /// at `origin` (m, inertial, within [`MAX_INERTIAL_POSITION`]) and the scene axes rotated
+    /// by `rotation` (scene to inertial, proper orthonormal within `1e-6`).
     pub fn new_checked(
         scale: T,
         origin: Vector3<T>,
         rotation: Matrix3<T>,
     ) -> Result<Self, TrackError> {
-        if !(scale.is_finite() && scale > T::zero()) {
-            return Err(TrackError::BadPlacement("scale"));
+        let [lo, hi] = SCALE_RANGE;
+        if !(scale >= c(lo) && scale <= c(hi)) {
+            return Err(TrackError::BadPlacement(
+                "scale (within [1e-12, 1e12] m per unit)",
+            ));
         }
-        if !origin.iter().all(|x| x.is_finite()) {
-            return Err(TrackError::BadPlacement("origin"));
+        let far = c::<T>(MAX_INERTIAL_POSITION);
+        if !origin.iter().all(|x| x.is_finite() && x.abs() <= far) {
+            return Err(TrackError::BadPlacement("origin (within ±1e6 m)"));
         }
         if !rotation.iter().all(|x| x.is_finite()) {
             return Err(TrackError::BadPlacement("rotation"));

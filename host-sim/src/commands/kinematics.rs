@@ -6,7 +6,9 @@ use std::path::PathBuf;
 use clap::Args;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::Serialize;
-use spacearm_core::kinematics::{BasePose, JOINTS, JointVector, KinematicState};
+use spacearm_core::kinematics::{
+    BasePose, JOINTS, JointVector, KinematicState, MAX_INERTIAL_POSITION,
+};
 
 use super::{parse_list, pretty, rows};
 use crate::error::CliError;
@@ -44,17 +46,12 @@ pub struct KinematicsArgs {
     pub common: crate::cli::CommonFlags,
 }
 
-/// Largest base coordinate `--base-pos` takes (m). J* does not depend on where the base is;
-/// measured against the base at the origin, it differs by 7e-11 at 1e6 m, 5e-8 at 1e9 m and
-/// 1e-4 at 1e12 m, and at 1e300 m the end-effector's 1.2 m offset is lost entirely.
-pub const MAX_BASE_DISTANCE: f64 = 1e6;
-
 /// Parses the base pose options.
 pub fn parse_base_pose(pos: &str, quat: &str) -> Result<BasePose<f64>, String> {
     let [x, y, z] = parse_list::<3>(pos, "base-pos")?;
-    if [x, y, z].iter().any(|c| c.abs() > MAX_BASE_DISTANCE) {
+    if [x, y, z].iter().any(|c| c.abs() > MAX_INERTIAL_POSITION) {
         return Err(format!(
-            "--base-pos: every coordinate must be within ±{MAX_BASE_DISTANCE:e} m (farther out \
+            "--base-pos: every coordinate must be within ±{MAX_INERTIAL_POSITION:e} m (farther out \
              f64 cannot resolve the arm's metre-sized offsets from the base)"
         ));
     }
