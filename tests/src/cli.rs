@@ -10,29 +10,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::sync::OnceLock;
 
-/// The repository root.
-pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("tests/ has a parent")
-        .to_path_buf()
-}
-
-fn target_dir() -> PathBuf {
-    match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(d) => root().join(d),
-        None => root().join("target"),
-    }
-}
+pub use crate::qemu::{cargo, root, target_dir};
 
 /// The `host-sim` binary, built (or found up to date) by cargo on first use.
 pub fn host_sim() -> &'static Path {
     static BIN: OnceLock<PathBuf> = OnceLock::new();
     BIN.get_or_init(|| {
-        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-        let status = Command::new(cargo)
-            .current_dir(root())
-            .env("CARGO_TARGET_DIR", target_dir())
+        let status = cargo()
             .args(["build", "-q", "-p", "host-sim", "--bin", "host-sim"])
             .stdout(Stdio::null())
             .status()

@@ -286,6 +286,10 @@ fn scenes_with_huge_or_tiny_numbers_get_true_messages() {
         "[0, 0, 0]",
         "[10, 0, 0]",
     );
+    let with_obstacle = |vertices: &str| {
+        let extra = format!("[[obstacle]]\nvertices = {vertices}\n");
+        scene(unit.0, unit.1, unit.2, unit.3, unit.4, &extra)
+    };
     let cases = [
         // Was: "grid.start: equals the goal" (|S - G| overflowed).
         (
@@ -330,25 +334,15 @@ fn scenes_with_huge_or_tiny_numbers_get_true_messages() {
         ),
         // Was: "obstacle[0]: all vertices are coplanar: no volume".
         (
-            scene(
-                unit.0,
-                unit.1,
-                unit.2,
-                unit.3,
-                unit.4,
-                "[[obstacle]]\nvertices = [[1e300,1e300,1e300],[-1e300,1e300,1e300],[1e300,-1e300,1e300],[1e300,1e300,-1e300]]\n",
+            with_obstacle(
+                "[[1e300,1e300,1e300],[-1e300,1e300,1e300],[1e300,-1e300,1e300],[1e300,1e300,-1e300]]",
             ),
             "obstacle[0]: a vertex coordinate is beyond ±1e12",
         ),
         // Was: "obstacle[0]: vertex 1 duplicates an earlier vertex".
         (
-            scene(
-                unit.0,
-                unit.1,
-                unit.2,
-                unit.3,
-                unit.4,
-                "[[obstacle]]\nvertices = [[5,5,5],[5.00000000000001,5,5],[5,5.00000000000001,5],[5,5,5.00000000000001]]\n",
+            with_obstacle(
+                "[[5,5,5],[5.00000000000001,5,5],[5,5.00000000000001,5],[5,5,5.00000000000001]]",
             ),
             "obstacle[0]: the vertices span less than 1e-9",
         ),

@@ -549,14 +549,17 @@ fn damped_least_squares_is_exact_when_regular_and_bounded_when_singular() {
     assert!(DampingRule::new(0.1, f64::NAN).is_err());
 }
 
+/// The reference model with `f` applied is refused with `want`.
+fn refused_as(f: &dyn Fn(&mut ModelParams<f64>), want: ModelError) {
+    let mut p = *reference_model().params();
+    f(&mut p);
+    assert_eq!(Model::new_checked(p).err(), Some(want));
+}
+
 #[test]
 fn model_validation_rejects_unphysical_models() {
     let good = *reference_model().params();
-    let check = |f: &dyn Fn(&mut ModelParams<f64>), want: ModelError| {
-        let mut p = good;
-        f(&mut p);
-        assert_eq!(Model::new_checked(p).err(), Some(want));
-    };
+    let check = refused_as;
     // Table 2's own B6 moments (0.066, 0.004, 0.004) break the triangle inequality.
     check(
         &|p| p.links[5].inertia = Matrix3::from_diagonal(&Vector3::new(0.066, 0.004, 0.004)),
@@ -611,11 +614,7 @@ fn model_validation_rejects_unphysical_models() {
 #[test]
 fn model_validation_rejects_numbers_out_of_range() {
     let good = *reference_model().params();
-    let check = |f: &dyn Fn(&mut ModelParams<f64>), want: ModelError| {
-        let mut p = good;
-        f(&mut p);
-        assert_eq!(Model::new_checked(p).err(), Some(want));
-    };
+    let check = refused_as;
     check(
         &|p| p.dh[2].d = 1e308,
         ModelError::LengthOutOfRange(Part::Dh(3)),
