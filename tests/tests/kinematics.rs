@@ -666,3 +666,37 @@ fn model_validation_rejects_numbers_out_of_range() {
     let m = Model::new_checked(p).expect("at the bounds");
     assert!(m.cast::<f32>().is_ok());
 }
+
+/// The model's messages spell their bounds as text (float formatting would add kilobytes to
+/// the flight image): the text must be the constants'.
+#[test]
+fn model_messages_name_the_bounds_the_checks_use() {
+    use spacearm_core::kinematics::{
+        MASS_RANGE, MAX_ANGLE, MAX_INERTIA, MAX_LENGTH, MIN_BASE_INERTIA,
+    };
+    let cases = [
+        (
+            ModelError::LengthOutOfRange(Part::Tool),
+            format!("±{MAX_LENGTH:e} m"),
+        ),
+        (
+            ModelError::AngleOutOfRange(Part::Dh(1)),
+            format!("±{MAX_ANGLE:e} rad"),
+        ),
+        (
+            ModelError::MassOutOfRange(Body::Base),
+            format!("[{:e}, {:e}] kg", MASS_RANGE[0], MASS_RANGE[1]),
+        ),
+        (
+            ModelError::InertiaOutOfRange(Body::Base),
+            format!("±{MAX_INERTIA:e}"),
+        ),
+        (
+            ModelError::InertiaOutOfRange(Body::Base),
+            format!("least {MIN_BASE_INERTIA:e}"),
+        ),
+    ];
+    for (e, text) in cases {
+        assert!(e.to_string().contains(&text), "{e} lacks {text:?}");
+    }
+}

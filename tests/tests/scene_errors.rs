@@ -365,3 +365,25 @@ fn a_single_plane_is_refused_as_such() {
     assert_eq!(e.err(), Some(SceneError::SinglePlane));
     assert_eq!(SceneError::SinglePlane.field(), SceneField::Spacing);
 }
+
+/// The messages spell the bounds as text (formatting floats would add kilobytes to the
+/// flight image): the text must be the constants'.
+#[test]
+fn messages_name_the_bounds_the_checks_use() {
+    use spacearm_core::geometry::{MAX_COORDINATE, MIN_EXTENT};
+    use spacearm_core::params::MIN_SPACING_TOLERANCES;
+    let has = |e: &dyn std::fmt::Display, text: String| {
+        let msg = e.to_string();
+        assert!(msg.contains(&text), "{msg:?} lacks {text:?}");
+    };
+    has(
+        &SceneError::OutOfRange(SceneField::Goal),
+        format!("±{MAX_COORDINATE:e}"),
+    );
+    has(&HullError::OutOfRange, format!("±{MAX_COORDINATE:e}"));
+    has(&HullError::TooSmall, format!("less than {MIN_EXTENT:e}"));
+    has(
+        &SceneError::SpacingBelowResolution,
+        format!("{MIN_SPACING_TOLERANCES} times"),
+    );
+}

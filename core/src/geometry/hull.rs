@@ -46,14 +46,15 @@ impl fmt::Display for HullError {
             HullError::TooFewVertices => write!(f, "fewer than 4 vertices"),
             HullError::TooManyVertices => write!(f, "more than {MAX_VERTICES} vertices"),
             HullError::NonFinite => write!(f, "a vertex coordinate is NaN or infinite"),
+            // The bounds as text, not formatted floats: float formatting would add kilobytes
+            // to the flight image (tests/tests/scene_errors.rs checks the text).
             HullError::OutOfRange => write!(
                 f,
-                "a vertex coordinate is beyond ±{:e}, where the hull arithmetic loses its precision",
-                super::MAX_COORDINATE
+                "a vertex coordinate is beyond ±1e12, where the hull arithmetic loses its precision"
             ),
             HullError::TooSmall => write!(
                 f,
-                "the vertices span less than {MIN_EXTENT:e}: too small for the hull's resolution"
+                "the vertices span less than 1e-9: too small for the hull's resolution"
             ),
             HullError::DuplicateVertex(i) => write!(f, "vertex {i} duplicates an earlier vertex"),
             HullError::Coplanar => write!(f, "all vertices are coplanar: no volume"),
@@ -73,8 +74,7 @@ pub(super) fn hull_into(
     faces: &mut Vec<Plane, MAX_FACES>,
 ) -> Result<(), HullError> {
     faces.clear();
-    checked_vertices(input, vertices)?;
-    let tol = tolerance(vertices);
+    let tol = checked_vertices(input, vertices)?;
     let mut spans_volume = false;
     let n = vertices.len();
     for i in 0..n {
@@ -103,10 +103,11 @@ pub(super) fn hull_into(
     Ok(())
 }
 
+/// Copies and checks the vertices; returns the hull's tolerance.
 fn checked_vertices(
     input: &[[f64; 3]],
     out: &mut Vec<Vec3, MAX_VERTICES>,
-) -> Result<(), HullError> {
+) -> Result<f64, HullError> {
     out.clear();
     if input.len() < 4 {
         return Err(HullError::TooFewVertices);
@@ -124,28 +125,20 @@ fn checked_vertices(
         // Cannot fail: input.len() <= MAX_VERTICES was checked above.
         out.push(vec3(*p)).map_err(|_| HullError::TooManyVertices)?;
     }
-    if extent(out) < MIN_EXTENT {
+    let mut b = super::Aabb::empty();
+    out.iter().for_each(|v| b.grow(v));
+    let extent = b.extent();
+    if extent < MIN_EXTENT {
         return Err(HullError::TooSmall);
     }
-    let tol = tolerance(out);
+    // Absolute tolerance: 1e-9 of the vertex set's extent (at least 1e-12).
+    let tol = (extent * 1e-9).max(1e-12);
     for (i, a) in out.iter().enumerate() {
         if out.iter().take(i).any(|b| (a - b).norm() <= tol) {
             return Err(HullError::DuplicateVertex(i as u8));
         }
     }
-    Ok(())
-}
-
-/// Extent of the vertex set's bounding box.
-fn extent(vertices: &[Vec3]) -> f64 {
-    let mut b = super::Aabb::empty();
-    vertices.iter().for_each(|v| b.grow(v));
-    b.extent()
-}
-
-/// Absolute tolerance: 1e-9 of the vertex set's extent (at least 1e-12).
-fn tolerance(vertices: &[Vec3]) -> f64 {
-    (extent(vertices) * 1e-9).max(1e-12)
+    Ok(tol)
 }
 
 fn triple_plane(v: &[Vec3], idx: [usize; 3]) -> Option<Plane> {

@@ -168,21 +168,15 @@ impl fmt::Display for ModelError {
             Self::BaseInertiaSingular => f.write_str("base inertia is not positive-definite"),
             Self::MountNotRotation => f.write_str("base_to_joint1 rotation is not a rotation"),
             Self::BadJointLimits(i) => write!(f, "joint {i} limits need lower < upper"),
-            Self::LengthOutOfRange(p) => {
-                write!(f, "a length in {p} is beyond ±{MAX_LENGTH:e} m")
-            }
-            Self::AngleOutOfRange(p) => {
-                write!(f, "an angle in {p} is beyond ±{MAX_ANGLE:e} rad")
-            }
-            Self::MassOutOfRange(b) => write!(
-                f,
-                "mass of {b} must be within [{:e}, {:e}] kg",
-                MASS_RANGE[0], MASS_RANGE[1]
-            ),
+            // The bounds as text, not formatted floats: float formatting would add kilobytes
+            // to the flight image (tests/tests/kinematics.rs checks the text).
+            Self::LengthOutOfRange(p) => write!(f, "a length in {p} is beyond ±1e3 m"),
+            Self::AngleOutOfRange(p) => write!(f, "an angle in {p} is beyond ±1e3 rad"),
+            Self::MassOutOfRange(b) => write!(f, "mass of {b} must be within [1e-6, 1e9] kg"),
             Self::InertiaOutOfRange(b) => write!(
                 f,
-                "inertia of {b} needs entries within ±{MAX_INERTIA:e} kg·m² (and, for the \
-                 base, diagonal entries of at least {MIN_BASE_INERTIA:e})"
+                "inertia of {b} needs entries within ±1e15 kg·m² (and, for the base, diagonal \
+                 entries of at least 1e-9)"
             ),
         }
     }

@@ -1,8 +1,8 @@
 //! Why a scene was refused, and which field of the scene file it is about.
 
 use crate::frame::FrameError;
-use crate::geometry::{HullError, MAX_COORDINATE};
-use crate::params::{MAX_OBSTACLES, MAX_OFFSETS, MIN_SPACING_TOLERANCES};
+use crate::geometry::HullError;
+use crate::params::{MAX_OBSTACLES, MAX_OFFSETS};
 use core::fmt;
 
 /// Which scene field an error is about; lets a file loader point at the right line.
@@ -45,10 +45,10 @@ impl fmt::Display for SceneField {
 pub enum SceneError {
     /// A number is NaN or infinite.
     NonFinite(SceneField),
-    /// A number is beyond [`MAX_COORDINATE`] in magnitude, where the scene's arithmetic
+    /// A number is beyond [`crate::geometry::MAX_COORDINATE`] in magnitude, where the scene's arithmetic
     /// overflows or loses its tolerances.
     OutOfRange(SceneField),
-    /// A spacing is below [`MIN_SPACING_TOLERANCES`] scene tolerances: the grid could not
+    /// A spacing is below [`crate::params::MIN_SPACING_TOLERANCES`] scene tolerances: the grid could not
     /// tell neighbouring points apart.
     SpacingBelowResolution,
     /// The main axis holds a single plane (frame `"x"`).
@@ -110,16 +110,17 @@ impl fmt::Display for SceneError {
         use SceneError::*;
         match self {
             NonFinite(field) => write!(f, "{field}: a number is NaN or infinite"),
+            // The bounds as text, not formatted floats: float formatting would add kilobytes
+            // to the flight image (tests/tests/scene_errors.rs checks the text).
             OutOfRange(field) => write!(
                 f,
-                "{field}: a number is beyond ±{MAX_COORDINATE:e}, where the scene's arithmetic \
-                 loses its precision"
+                "{field}: a number is beyond ±1e12, where the scene's arithmetic loses its \
+                 precision"
             ),
             SpacingBelowResolution => write!(
                 f,
-                "grid.spacing: below the scene's resolution, {MIN_SPACING_TOLERANCES} times its \
-                 tolerance of 1e-9 × (1 + the bounds' largest side): grid points that close \
-                 cannot be told apart"
+                "grid.spacing: below the scene's resolution, 10 times its tolerance of 1e-9 × \
+                 (1 + the bounds' largest side): grid points that close cannot be told apart"
             ),
             SinglePlane => write!(f, "{}", FrameError::SinglePlane),
             InvertedBounds => write!(f, "grid.bounds: min must be below max on every axis"),
