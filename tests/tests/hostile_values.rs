@@ -233,7 +233,7 @@ fn model_numbers_out_of_range_are_refused_naming_the_model_file() {
         (
             "mass = 1146.342",
             "mass = 5e-324",
-            "mass of base must be within [1e-6, 1e9] kg",
+            "mass of base must be within [1e-6, 1e15] kg",
         ),
         (
             "upper_deg = 120.0",

@@ -644,7 +644,7 @@ fn model_validation_rejects_numbers_out_of_range() {
         ModelError::MassOutOfRange(Body::Base),
     );
     check(
-        &|p| p.links[4].mass = 1e12,
+        &|p| p.links[4].mass = 1e16,
         ModelError::MassOutOfRange(Body::Link(5)),
     );
     check(
@@ -652,7 +652,7 @@ fn model_validation_rejects_numbers_out_of_range() {
         ModelError::InertiaOutOfRange(Body::Base),
     );
     check(
-        &|p| p.links[1].inertia = Matrix3::identity() * 1e16,
+        &|p| p.links[1].inertia = Matrix3::identity() * 1e22,
         ModelError::InertiaOutOfRange(Body::Link(2)),
     );
     check(
@@ -661,7 +661,7 @@ fn model_validation_rejects_numbers_out_of_range() {
     );
     // The bounds themselves are accepted, and in f32 too.
     let mut p = good;
-    p.links[4].mass = 1e9;
+    p.links[4].mass = 1e15;
     p.dh[2].d = 1e3;
     let m = Model::new_checked(p).expect("at the bounds");
     assert!(m.cast::<f32>().is_ok());

@@ -127,10 +127,11 @@ pub enum ModelError {
 pub const MAX_LENGTH: f64 = 1e3;
 /// Largest angle of a model (rad): DH `alpha` and offsets, joint limits (159 turns).
 pub const MAX_ANGLE: f64 = 1e3;
-/// Range of every mass (kg): no subnormal or astronomical body.
-pub const MASS_RANGE: [f64; 2] = [1e-6, 1e9];
+/// Range of every mass (kg): no subnormal body; the top leaves room for the limit case of a
+/// base so heavy that J* becomes Jm (1e12 kg in `tests/tests/kinematics.rs`).
+pub const MASS_RANGE: [f64; 2] = [1e-6, 1e15];
 /// Largest inertia entry (kg·m²): the largest mass at the largest length.
-pub const MAX_INERTIA: f64 = 1e15;
+pub const MAX_INERTIA: f64 = 1e21;
 /// Smallest diagonal entry of the base inertia (kg·m²): Hb must stay well conditioned.
 pub const MIN_BASE_INERTIA: f64 = 1e-9;
 
@@ -172,10 +173,10 @@ impl fmt::Display for ModelError {
             // to the flight image (tests/tests/kinematics.rs checks the text).
             Self::LengthOutOfRange(p) => write!(f, "a length in {p} is beyond ±1e3 m"),
             Self::AngleOutOfRange(p) => write!(f, "an angle in {p} is beyond ±1e3 rad"),
-            Self::MassOutOfRange(b) => write!(f, "mass of {b} must be within [1e-6, 1e9] kg"),
+            Self::MassOutOfRange(b) => write!(f, "mass of {b} must be within [1e-6, 1e15] kg"),
             Self::InertiaOutOfRange(b) => write!(
                 f,
-                "inertia of {b} needs entries within ±1e15 kg·m² (and, for the base, diagonal \
+                "inertia of {b} needs entries within ±1e21 kg·m² (and, for the base, diagonal \
                  entries of at least 1e-9)"
             ),
         }
