@@ -70,10 +70,12 @@ fn fixed_global_update_never_panics_on_inconsistent_bounds() {
 /// `frame::check_total` multiplied three dimensions of up to 2^30 each in `u64`: a spacing
 /// of 1e-6 over the paper box overflowed (a panic in debug builds, a wrapped total in
 /// release). Found by the bad-input catalogue (`tests/bad-input/grid-exceeds-u32.toml`).
+/// The spacings are the smallest the scene takes over a box of 1000 (ten tolerances, 1.001e-5,
+/// issue 16) and above: 1e8 points per axis still overflow the `u64` product.
 #[test]
 fn grid_point_count_overflowing_u64_is_grid_too_large() {
     for main_axis in [MainAxis::X, MainAxis::StartGoal] {
-        for h in [1e-6, 3e-7, 1e-8] {
+        for h in [1.1e-5, 2e-5, 5e-5] {
             let mut p = PAPER_PARAMS;
             p.main_axis = main_axis;
             p.spacing = [h; 3];
