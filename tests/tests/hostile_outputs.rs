@@ -9,6 +9,9 @@ use std::process::Stdio;
 
 use spacearm_tests::cli::{Sandbox, assert_refused, command};
 
+// The `track` runs that must get as far as writing use `--hold 0 --dt 0.05`: 520 control
+// periods on the gate scene, under a second in a debug build.
+
 fn dev_full() -> Stdio {
     Stdio::from(
         File::options()
@@ -40,7 +43,8 @@ fn a_full_stdout_is_exit_1_and_leaves_no_file() {
             "t.md",
         ],
         &[
-            "track", &gate, "--csv", "t.csv", "--plot", "plots", "--format", "svg",
+            "track", &gate, "--csv", "t.csv", "--plot", "plots", "--format", "svg", "--hold", "0",
+            "--dt", "0.05",
         ],
         &["--help"],
     ];
@@ -61,7 +65,9 @@ fn a_closed_stdout_pipe_is_exit_1_and_leaves_no_file() {
     let gate = sb.scene("gate.toml", "gate", &[]);
     for args in [
         &["plan", gate.as_str(), "--json"][..],
-        &["track", &gate, "--csv", "t.csv"],
+        &[
+            "track", &gate, "--csv", "t.csv", "--hold", "0", "--dt", "0.05",
+        ],
         &["model"],
     ] {
         let before = sb.tree();
@@ -118,6 +124,10 @@ fn one_unwritable_file_means_no_file_at_all() {
             "--plot",
             "new/plots",
             "--json",
+            "--hold",
+            "0",
+            "--dt",
+            "0.05",
         ],
         1,
         &["/dev/full: cannot write"],

@@ -94,7 +94,7 @@ fn fewer_seeds_than_the_goldens_check_what_ran() {
         args.extend_from_slice(extra);
         sb.run(&args)
     };
-    assert!(verify("3", &["--bless"]).status.success());
+    assert!(verify("2", &["--bless"]).status.success());
     let blessed = std::fs::read_to_string(sb.dir().join("golden/gate.txt")).unwrap();
     let out = verify("1", &[]);
     assert!(
@@ -103,13 +103,13 @@ fn fewer_seeds_than_the_goldens_check_what_ran() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    // Per grid: 1 optimum + 2 kernels x 2 colonies x seeds; two grids. Blessed with 3 seeds:
-    // 26 lines, of which seeds 2 and 3 (16 lines) are not checked by --seeds 1.
+    // Per grid: 1 optimum + 2 kernels x 2 colonies x seeds; two grids. Blessed with 2 seeds:
+    // 18 lines, of which seed 2's (8 lines) are not checked by --seeds 1.
     assert_eq!(v["scenes"][0]["runs"], 10);
-    assert_eq!(v["scenes"][0]["unchecked"], 16);
-    assert_eq!(blessed.lines().filter(|l| !l.starts_with('#')).count(), 26);
+    assert_eq!(v["scenes"][0]["unchecked"], 8);
+    assert_eq!(blessed.lines().filter(|l| !l.starts_with('#')).count(), 18);
     // More seeds than blessed: a missing line, exit 1.
-    let out = verify("4", &[]);
+    let out = verify("3", &[]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("missing golden line"));
     // Nothing was rewritten by the checks.
