@@ -57,6 +57,7 @@ impl Aabb {
     }
 
     /// Length of the longest edge; the scale for relative tolerances.
+    #[inline]
     pub fn extent(&self) -> f64 {
         let d = self.max - self.min;
         d.x.max(d.y).max(d.z)
@@ -64,6 +65,7 @@ impl Aabb {
 
     /// Absolute tolerance for "on the surface" and "inside" of things this box bounds:
     /// 1e-9 of one plus its longest edge.
+    #[inline]
     pub fn tolerance(&self) -> f64 {
         1e-9 * (1.0 + self.extent())
     }
