@@ -10,13 +10,13 @@
 //! cargo run --release -p host-sim -- track scenes/paper.toml --plot docs/img --format png
 //! ```
 
-use spacearm_core::params::{Algorithm, Heuristic, KernelKind};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::Serialize;
 use spacearm_core::kinematics::{BasePose, JointVector, Model};
+use spacearm_core::params::{Algorithm, Heuristic, KernelKind};
 use spacearm_core::tracking::{
     InitialConfig, ReachReport, Sample, Segment, TrackError, Tracker, TrackerConfig, check_reach,
     limit_margin, solve_initial,
