@@ -13,6 +13,9 @@ use heapless::Vec;
 pub const MAX_VERTICES: usize = 16;
 /// Most faces a hull of [`MAX_VERTICES`] vertices can have (Euler: 2V − 4).
 pub const MAX_FACES: usize = 2 * MAX_VERTICES - 4;
+/// Smallest extent of an obstacle's vertices: a thousand times the hull's absolute
+/// tolerance floor (`1e-12`), below which distinct vertices would count as duplicates.
+pub const MIN_EXTENT: f64 = 1e-9;
 
 /// Why a vertex list is not a usable convex obstacle.
 #[non_exhaustive]
@@ -24,6 +27,11 @@ pub enum HullError {
     TooManyVertices,
     /// A coordinate is NaN or infinite.
     NonFinite,
+    /// A coordinate is beyond [`super::MAX_COORDINATE`] in magnitude.
+    OutOfRange,
+    /// The vertices span less than [`MIN_EXTENT`]: below the hull's resolution, where every
+    /// vertex would be a "duplicate" of the first.
+    TooSmall,
     /// Two vertices coincide (within the tolerance); the index is the later one.
     DuplicateVertex(u8),
     /// All vertices lie in one plane (or on one line): the hull has no volume.
@@ -38,6 +46,16 @@ impl fmt::Display for HullError {
             HullError::TooFewVertices => write!(f, "fewer than 4 vertices"),
             HullError::TooManyVertices => write!(f, "more than {MAX_VERTICES} vertices"),
             HullError::NonFinite => write!(f, "a vertex coordinate is NaN or infinite"),
+            // The bounds as text, not formatted floats: float formatting would add kilobytes
+            // to the flight image (tests/tests/scene_errors.rs checks the text).
+            HullError::OutOfRange => write!(
+                f,
+                "a vertex coordinate is beyond ±1e12, where the hull arithmetic loses its precision"
+            ),
+            HullError::TooSmall => write!(
+                f,
+                "the vertices span less than 1e-9: too small for the hull's resolution"
+            ),
             HullError::DuplicateVertex(i) => write!(f, "vertex {i} duplicates an earlier vertex"),
             HullError::Coplanar => write!(f, "all vertices are coplanar: no volume"),
             HullError::TooManyFaces => write!(f, "more faces than a convex hull can have"),
@@ -56,8 +74,7 @@ pub(super) fn hull_into(
     faces: &mut Vec<Plane, MAX_FACES>,
 ) -> Result<(), HullError> {
     faces.clear();
-    checked_vertices(input, vertices)?;
-    let tol = tolerance(vertices);
+    let tol = checked_vertices(input, vertices)?;
     let mut spans_volume = false;
     let n = vertices.len();
     for i in 0..n {
@@ -86,10 +103,11 @@ pub(super) fn hull_into(
     Ok(())
 }
 
+/// Copies and checks the vertices; returns the hull's tolerance.
 fn checked_vertices(
     input: &[[f64; 3]],
     out: &mut Vec<Vec3, MAX_VERTICES>,
-) -> Result<(), HullError> {
+) -> Result<f64, HullError> {
     out.clear();
     if input.len() < 4 {
         return Err(HullError::TooFewVertices);
@@ -100,24 +118,27 @@ fn checked_vertices(
     if !input.iter().all(super::is_finite3) {
         return Err(HullError::NonFinite);
     }
+    if !input.iter().all(super::in_range3) {
+        return Err(HullError::OutOfRange);
+    }
     for p in input {
         // Cannot fail: input.len() <= MAX_VERTICES was checked above.
         out.push(vec3(*p)).map_err(|_| HullError::TooManyVertices)?;
     }
-    let tol = tolerance(out);
+    let mut b = super::Aabb::empty();
+    out.iter().for_each(|v| b.grow(v));
+    let extent = b.extent();
+    if extent < MIN_EXTENT {
+        return Err(HullError::TooSmall);
+    }
+    // Absolute tolerance: 1e-9 of the vertex set's extent (at least 1e-12).
+    let tol = (extent * 1e-9).max(1e-12);
     for (i, a) in out.iter().enumerate() {
         if out.iter().take(i).any(|b| (a - b).norm() <= tol) {
             return Err(HullError::DuplicateVertex(i as u8));
         }
     }
-    Ok(())
-}
-
-/// Absolute tolerance: 1e-9 of the vertex set's extent (at least 1e-12).
-fn tolerance(vertices: &[Vec3]) -> f64 {
-    let mut b = super::Aabb::empty();
-    vertices.iter().for_each(|v| b.grow(v));
-    (b.extent() * 1e-9).max(1e-12)
+    Ok(tol)
 }
 
 fn triple_plane(v: &[Vec3], idx: [usize; 3]) -> Option<Plane> {

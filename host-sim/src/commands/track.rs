@@ -11,27 +11,33 @@
 //! ```
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::PathBuf;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-use serde_json::json;
+use serde::Serialize;
 use spacearm_core::kinematics::{BasePose, JointVector, Model};
+use spacearm_core::params::{Algorithm, Heuristic, KernelKind};
 use spacearm_core::tracking::{
-    InitialConfig, Placement, ReachReport, Sample, Segment, TrackError, Tracker, TrackerConfig,
-    check_reach, limit_margin, solve_initial,
+    InitialConfig, ReachReport, Sample, Segment, TrackError, Tracker, TrackerConfig, check_reach,
+    limit_margin, solve_initial,
 };
+
+mod bounds;
+mod report;
+
+pub use report::{ReachJson, TrackReport, WorkspaceJson};
 
 use crate::choice::parser;
 use crate::cli::CommonFlags;
 use crate::commands::plot::{ImageFormat, file_stem};
+use crate::commands::v3;
 use crate::error::CliError;
+use crate::files::{self, Outputs};
 use crate::model_file::load_model;
-use crate::output::{Mode, Report, points_json};
+use crate::output::Finished;
 use crate::planner::{Prepared, Request, config_for};
 use crate::plot::track::TrackFigure;
 use crate::scene_file::{SceneFile, Workspace};
-use spacearm_core::params::{Algorithm, Heuristic, KernelKind};
 
 /// Home pose the initial solve starts from (degrees): shoulder pitched 45° toward +x, elbow
 /// bent 70°, wrist pitched 20°, roll joints at 0.
@@ -89,13 +95,6 @@ pub struct TrackArgs {
     pub common: CommonFlags,
 }
 
-impl TrackArgs {
-    /// Output mode.
-    pub fn mode(&self) -> Mode {
-        self.common.mode()
-    }
-}
-
 /// Everything one tracking run produced.
 #[derive(Clone, Debug)]
 pub struct TrackRun {
@@ -117,8 +116,8 @@ pub struct TrackRun {
     pub summary: Summary,
 }
 
-/// The figures of the report.
-#[derive(Clone, Copy, Debug, Default)]
+/// The figures of the report; each field is a key of `track --json` (SPEC §7).
+#[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct Summary {
     /// Largest position error over every sample and the final state (m).
     pub max_position_error_m: f64,
@@ -133,6 +132,7 @@ pub struct Summary {
     /// Smallest joint-limit margin over the run (deg) and its joint.
     pub min_joint_limit_margin_deg: f64,
     /// Joint of the smallest margin (1..=7).
+    #[serde(rename = "min_joint_limit_margin_joint")]
     pub min_margin_joint: u8,
     /// Largest momentum residual relative to the momentum scale.
     pub max_momentum_residual: f64,
@@ -151,6 +151,7 @@ pub struct Summary {
     /// Samples with damping active.
     pub damped_samples: usize,
     /// Largest joint rate applied (rad/s).
+    #[serde(rename = "max_joint_rate_rad_s")]
     pub max_joint_rate: f64,
     /// Samples where the rate limiter scaled the rates.
     pub rate_limited_samples: usize,
@@ -175,12 +176,19 @@ fn system_com(model: &Model<f64>, base: &BasePose<f64>, q: &JointVector<f64>) ->
     sum / model.total_mass()
 }
 
-fn core_error(scene: &SceneFile, e: &TrackError) -> CliError {
+/// A tracking failure, said about what caused it: the placement about the scene's
+/// `[workspace]` line, a setting about the setting, and a failure of the run itself about the
+/// run (it depends on the scene's path and on the arm model together).
+pub(super) fn core_error(scene: &SceneFile, e: &TrackError) -> CliError {
     match e {
-        TrackError::BeyondReach { .. } | TrackError::BadPlacement(_) => {
-            scene.workspace_error(&e.to_string())
-        }
-        _ => CliError::input(format!("{}: {e}", scene.path.display())),
+        TrackError::BeyondReach { .. }
+        | TrackError::BadPlacement(_)
+        | TrackError::NonFiniteWaypoint(_) => scene.workspace_error(&e.to_string()),
+        TrackError::BadConfig(_) => CliError::input(e.to_string()),
+        _ => CliError::input(format!(
+            "{}: tracking this scene's path with the arm model: {e}",
+            scene.path.display()
+        )),
     }
 }
 
@@ -198,9 +206,7 @@ pub fn track_path(
     hold: f64,
     reach_fraction: f64,
 ) -> Result<TrackRun, CliError> {
-    let rot = Matrix3::from_fn(|i, j| workspace.rotation[i][j]);
-    let placement = Placement::new_checked(workspace.scale, Vector3::from(workspace.origin), rot)
-        .map_err(|e| core_error(scene, &e))?;
+    let placement = workspace.placement().map_err(|e| core_error(scene, &e))?;
     let waypoints: Vec<Vector3<f64>> = path
         .iter()
         .map(|p| placement.to_inertial(&Vector3::from(*p)))
@@ -208,6 +214,7 @@ pub fn track_path(
     let base0 = BasePose::identity();
     let reach = check_reach(model, &base0, &waypoints, reach_fraction)
         .map_err(|e| core_error(scene, &e))?;
+    bounds::check_samples(scene, &waypoints, config, hold)?;
     let start = *waypoints
         .first()
         .ok_or_else(|| CliError::internal("empty path"))?;
@@ -377,26 +384,21 @@ pub fn trajectory_csv(samples: &[Sample<f64>]) -> String {
     out
 }
 
-fn v3(v: &Vector3<f64>) -> Vec<f64> {
-    vec![v.x, v.y, v.z]
-}
-
 /// Runs `track`.
-pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
-    for (name, v) in [("speed", a.speed), ("dt", a.dt)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(CliError::input(format!(
-                "--{name} must be finite and positive"
-            )));
-        }
-    }
-    if !(a.hold.is_finite() && a.hold >= 0.0 && a.hold <= 3600.0) {
-        return Err(CliError::input("--hold must be in [0, 3600] s"));
+pub fn run(a: &TrackArgs) -> Result<Finished<TrackReport>, CliError> {
+    bounds::check_options(a)?;
+    if let Some(csv) = &a.csv {
+        files::check_output_file(csv)?;
+        let model = a
+            .model
+            .clone()
+            .or_else(crate::model_file::find_default_model);
+        let mut inputs = vec![("the scene file", a.scene.as_path())];
+        inputs.extend(model.as_deref().map(|m| ("the model file", m)));
+        files::check_distinct(&[("--csv", csv)], &inputs)?;
     }
     if let Some(dir) = &a.plot {
-        // Before the run: a bad directory fails fast.
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::input(format!("{}: cannot create: {e}", dir.display())))?;
+        files::check_output_dir(dir)?;
     }
     let file = SceneFile::load(&a.scene)?;
     let model = load_model(a.model.as_deref()).map_err(CliError::input)?;
@@ -427,173 +429,77 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
         a.hold,
         a.reach_fraction,
     )?;
+    let mut files = Outputs::new();
     if let Some(path) = &a.csv {
-        let mut f = std::fs::File::create(path)
-            .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))?;
-        f.write_all(trajectory_csv(&r.samples).as_bytes())
-            .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))?;
+        files.add(path.clone(), trajectory_csv(&r.samples).into_bytes());
     }
-    let plots = match &a.plot {
-        Some(dir) => {
-            let title = format!(
-                "{}: tracking the {} path (seed {seed}), {} samples at {} s",
-                file.name,
-                a.algorithm.name(),
-                r.samples.len(),
-                config.dt
-            );
-            let hold_start = (a.hold > 0.0).then_some(r.summary.duration_s - a.hold);
-            write_plots(
-                dir,
-                &file_stem(&file.name),
-                a.format,
-                &r,
-                &model.model,
-                title,
-                hold_start,
-            )?
-        }
-        None => Vec::new(),
-    };
-    let s = &r.summary;
-    let fq = r.final_base.orientation.quaternion();
-    let final_quat = vec![fq.w, fq.i, fq.j, fq.k];
-    let waypoints: Vec<[f64; 3]> = r.waypoints.iter().map(|p| [p.x, p.y, p.z]).collect();
-    let mut json = json!({
-        "max_position_error_m": s.max_position_error_m,
-        "final_position_error_m": s.final_position_error_m,
-        "base_attitude_drift_deg": s.base_attitude_drift_deg,
-        "min_joint_limit_margin_deg": s.min_joint_limit_margin_deg,
-        "max_momentum_residual": s.max_momentum_residual,
-        "samples": s.samples,
-        "scene": file.name,
-        "algorithm": a.algorithm.name(),
-        "seed": seed,
-        "model": model.name,
-        "workspace": {
-            "scale": workspace.scale,
-            "origin": workspace.origin.to_vec(),
-            "rotation": workspace.rotation.iter().map(|r| r.to_vec()).collect::<Vec<_>>(),
-            "explicit": file.workspace.is_some(),
-        },
-        "waypoints": points_json(&waypoints),
-        "reach": {
-            "reach_m": r.reach.reach,
-            "fraction": a.reach_fraction,
-            "max_distance_m": r.reach.max_distance,
-            "min_distance_m": r.reach.min_distance,
-        },
-        "initial_q": r.initial.0.iter().copied().collect::<Vec<_>>(),
-        "initial_solve_iterations": r.initial.1,
-        "initial_solve_residual_m": r.initial.2,
-        "final_q": r.final_q.iter().copied().collect::<Vec<_>>(),
-        "final_base_position": v3(&r.final_base.position),
-        "final_base_quaternion": final_quat,
-        "final_end_effector": v3(&r.final_position),
-        "max_base_attitude_drift_deg": s.max_base_attitude_drift_deg,
-        "base_position_drift_m": s.base_position_drift_m,
-        "min_joint_limit_margin_joint": s.min_margin_joint,
-        "max_momentum_residual_abs": s.max_momentum_residual_abs.to_vec(),
-        "momentum_scale": s.momentum_scale.to_vec(),
-        "com_drift_m": s.com_drift_m,
-        "duration_s": s.duration_s,
-        "dt_s": config.dt,
-        "speed_m_s": config.speed,
-        "gain_per_s": config.gain,
-        "min_manipulability": s.min_manipulability,
-        "damped_samples": s.damped_samples,
-        "max_joint_rate_rad_s": s.max_joint_rate,
-        "rate_limited_samples": s.rate_limited_samples,
-        "guarded_samples": s.guarded_samples,
-        "end_effector_rotation_deg": s.end_effector_rotation_deg,
-        "path_length_m": plan.length * workspace.scale,
-    });
-    if a.plot.is_some() {
-        json["plots"] = json!(plots);
+    if let Some(dir) = &a.plot {
+        let title = format!(
+            "{}: tracking the {} path (seed {seed}), {} samples at {} s",
+            file.name,
+            a.algorithm.name(),
+            r.samples.len(),
+            config.dt
+        );
+        let hold_start = (a.hold > 0.0).then_some(r.summary.duration_s - a.hold);
+        let stem = file_stem(&file.name);
+        add_plots(
+            &mut files,
+            dir,
+            &stem,
+            a.format,
+            &r,
+            &model.model,
+            title,
+            hold_start,
+        )?;
     }
-    let mut text = String::new();
-    let _ = writeln!(
-        text,
-        "scene      {} ({} path, seed {seed}, {} waypoints, {:.3} m long)",
-        file.name,
-        a.algorithm.name(),
-        r.waypoints.len(),
-        plan.length * workspace.scale
-    );
-    let _ = writeln!(
-        text,
-        "workspace  {} m/unit, origin [{:.3}, {:.3}, {:.3}] m{}; waypoints {:.3}-{:.3} m from the shoulder (reach {:.3} m)",
-        workspace.scale,
-        workspace.origin[0],
-        workspace.origin[1],
-        workspace.origin[2],
-        if file.workspace.is_some() {
-            ""
-        } else {
-            " (default)"
-        },
-        r.reach.min_distance,
-        r.reach.max_distance,
-        r.reach.reach
-    );
-    let qs: Vec<String> = r
-        .initial
-        .0
-        .iter()
-        .map(|x| format!("{:.1}", x.to_degrees()))
+    let plots: Vec<String> = files
+        .paths()
+        .skip(usize::from(a.csv.is_some()))
+        .map(|p| p.display().to_string())
         .collect();
-    let _ = writeln!(
-        text,
-        "initial q  [{}] deg ({} iterations, base held)",
-        qs.join(", "),
-        r.initial.1
-    );
-    let _ = writeln!(
-        text,
-        "run        {:.2} s, {} samples at {} s, peak speed {} m/s",
-        s.duration_s, s.samples, config.dt, config.speed
-    );
-    let _ = writeln!(
-        text,
-        "error      max {:.3e} m along the path, {:.3e} m at the end",
-        s.max_position_error_m, s.final_position_error_m
-    );
-    let _ = writeln!(
-        text,
-        "joints     min limit margin {:.2} deg (joint {}), max rate {:.4} rad/s, rate-limited {} / guarded {} samples",
-        s.min_joint_limit_margin_deg,
-        s.min_margin_joint,
-        s.max_joint_rate,
-        s.rate_limited_samples,
-        s.guarded_samples
-    );
-    let _ = writeln!(
-        text,
-        "base       attitude drift {:.4} deg (max {:.4}), position drift {:.4} m",
-        s.base_attitude_drift_deg, s.max_base_attitude_drift_deg, s.base_position_drift_m
-    );
-    let _ = writeln!(
-        text,
-        "momentum   max residual {:.2e} of scale (P {:.3e} kg m/s, L {:.3e} kg m^2/s); system CoM drift {:.2e} m",
-        s.max_momentum_residual, s.momentum_scale[0], s.momentum_scale[1], s.com_drift_m
-    );
-    let _ = writeln!(
-        text,
-        "damping    min manipulability {:.4} m^3, damped {} samples",
-        s.min_manipulability, s.damped_samples
-    );
-    if let Some(p) = &a.csv {
-        let _ = writeln!(text, "trajectory {}", p.display());
-    }
-    for f in &plots {
-        let _ = writeln!(text, "plot       {f}");
-    }
-    Ok(Report { json, text })
+    let fq = r.final_base.orientation.quaternion();
+    let report = TrackReport {
+        summary: r.summary,
+        scene: file.name.clone(),
+        algorithm: a.algorithm.name(),
+        seed,
+        model: model.name.clone(),
+        workspace: WorkspaceJson {
+            scale: workspace.scale,
+            origin: workspace.origin,
+            rotation: workspace.rotation,
+            explicit: file.workspace.is_some(),
+        },
+        waypoints: r.waypoints.iter().map(v3).collect(),
+        reach: ReachJson {
+            reach_m: r.reach.reach,
+            fraction: a.reach_fraction,
+            max_distance_m: r.reach.max_distance,
+            min_distance_m: r.reach.min_distance,
+        },
+        initial_q: r.initial.0.into(),
+        initial_solve_iterations: r.initial.1,
+        initial_solve_residual_m: r.initial.2,
+        final_q: r.final_q.into(),
+        final_base_position: v3(&r.final_base.position),
+        final_base_quaternion: [fq.w, fq.i, fq.j, fq.k],
+        final_end_effector: v3(&r.final_position),
+        dt_s: config.dt,
+        speed_m_s: config.speed,
+        gain_per_s: config.gain,
+        path_length_m: plan.length * workspace.scale,
+        plots: a.plot.is_some().then_some(plots),
+        csv: a.csv.as_ref().map(|p| p.display().to_string()),
+    };
+    Ok(Finished { report, files })
 }
 
-/// Draws the run into `dir` (which exists) as `STEM-track.{svg,png}` (as `format` asks);
-/// returns the files written.
-fn write_plots(
+/// Draws the run as `DIR/STEM-track.{svg,png}` (as `format` asks) into `files`.
+#[allow(clippy::too_many_arguments)]
+fn add_plots(
+    files: &mut Outputs,
     dir: &std::path::Path,
     stem: &str,
     format: ImageFormat,
@@ -601,26 +507,19 @@ fn write_plots(
     model: &Model<f64>,
     title: String,
     hold_start: Option<f64>,
-) -> Result<Vec<String>, CliError> {
+) -> Result<(), CliError> {
     let what = "tracking figure";
     let fig = TrackFigure::of(title, &r.samples, &model.params().limits, hold_start)
         .ok_or_else(|| CliError::internal("the run has no samples to plot"))?;
-    let mut images: Vec<(String, Vec<u8>)> = Vec::new();
     if format != ImageFormat::Png {
-        images.push((
-            format!("{stem}-track.svg"),
-            crate::plot::svg(what, &fig)?.into_bytes(),
-        ));
+        let svg = crate::plot::svg(what, &fig)?.into_bytes();
+        files.add(dir.join(format!("{stem}-track.svg")), svg);
     }
     if format != ImageFormat::Svg {
-        images.push((format!("{stem}-track.png"), crate::plot::png(what, &fig)?));
+        files.add(
+            dir.join(format!("{stem}-track.png")),
+            crate::plot::png(what, &fig)?,
+        );
     }
-    let mut files = Vec::new();
-    for (name, bytes) in &images {
-        let path = dir.join(name);
-        std::fs::write(&path, bytes)
-            .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))?;
-        files.push(path.display().to_string());
-    }
-    Ok(files)
+    Ok(())
 }
