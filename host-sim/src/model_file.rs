@@ -2,15 +2,17 @@
 //!
 //! The file format is documented in `models/srs7.toml` itself. Angles are in degrees in the
 //! file and radians in the core; the DH table may be given in either convention and is
-//! converted to the modified form the core stores. Every failure is one line of text.
+//! converted to the modified form the core stores. Every body carries a collision shape
+//! (`collision = {...}`: a box for the base, a capsule for each link), validated into the
+//! core's [`ArmShapes`]. Every failure is one line of text.
 
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use spacearm_core::kinematics::{
-    BaseInertia, DhRow, JOINTS, JointLimit, LinkInertia, Model, ModelParams, Mount, StandardDhRow,
-    modified_from_standard,
+    ArmShapes, BaseBox, BaseInertia, DhRow, JOINTS, JointLimit, LinkCapsule, LinkInertia, Model,
+    ModelParams, Mount, StandardDhRow, modified_from_standard,
 };
 
 /// The reference model, built into the binary so that it works from any directory.
@@ -28,6 +30,8 @@ pub struct LoadedModel {
     pub source: String,
     /// The validated model in `f64`.
     pub model: Model<f64>,
+    /// The validated collision shapes.
+    pub shapes: ArmShapes<f64>,
 }
 
 #[derive(Deserialize)]
@@ -73,6 +77,24 @@ struct BaseSpec {
     #[allow(dead_code)]
     length: Option<f64>,
     inertia: InertiaSpec,
+    collision: BoxSpec,
+}
+
+/// `collision = { center = [..], half_extents = [..] }` of the base (base frame, m).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BoxSpec {
+    center: [f64; 3],
+    half_extents: [f64; 3],
+}
+
+/// `collision = { from = [..], to = [..], radius = r }` of a link (link frame, m).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CapsuleSpec {
+    from: [f64; 3],
+    to: [f64; 3],
+    radius: f64,
 }
 
 #[derive(Deserialize)]
@@ -84,6 +106,7 @@ struct LinkSpec {
     length: Option<f64>,
     com: [f64; 3],
     inertia: InertiaSpec,
+    collision: CapsuleSpec,
 }
 
 #[derive(Deserialize)]
@@ -175,10 +198,23 @@ pub fn parse_model(text: &str, source: &str) -> Result<LoadedModel, String> {
         }),
     };
     let model = Model::new_checked(params).map_err(|e| fail(e.to_string()))?;
+    let shapes = ArmShapes::new_checked(
+        BaseBox {
+            center: Vector3::from(file.base.collision.center),
+            half_extents: Vector3::from(file.base.collision.half_extents),
+        },
+        links.each_ref().map(|l| LinkCapsule {
+            from: Vector3::from(l.collision.from),
+            to: Vector3::from(l.collision.to),
+            radius: l.collision.radius,
+        }),
+    )
+    .map_err(|e| fail(e.to_string()))?;
     Ok(LoadedModel {
         name: file.name,
         source: source.to_string(),
         model,
+        shapes,
     })
 }
 
@@ -228,7 +264,31 @@ mod tests {
             .join(DEFAULT_MODEL_PATH);
         let file = load_model_file(&path).expect("file model is valid");
         assert_eq!(embedded.model.params(), file.model.params());
+        assert_eq!(embedded.shapes, file.shapes);
         assert_eq!(embedded.name, "srs7");
+    }
+
+    #[test]
+    fn link_capsules_follow_the_chain() {
+        // B1..B5 start where the previous body ended (the frame origins of the DH chain);
+        // B6 and B7 overlap; no capsule reaches the tool point (models/srs7.toml, CHOICE).
+        let m = parse_model(EMBEDDED_SRS7, "embedded").expect("valid");
+        let q = spacearm_core::kinematics::JointVector::from([0.3, 0.7, -0.4, 1.2, 0.5, -0.6, 0.2]);
+        let fk = m
+            .model
+            .forward(&spacearm_core::kinematics::BasePose::identity(), &q);
+        let placed = m.shapes.place(&fk);
+        for w in placed.links.windows(2).take(4) {
+            assert!((w[0].b - w[1].a).norm() < 1e-12, "{:?} {:?}", w[0], w[1]);
+        }
+        assert!((placed.links[0].a - fk.frame0.position).norm() < 1e-12);
+        let tool = fk.end_effector.position;
+        for c in &placed.links {
+            let ab = c.b - c.a;
+            let t = ((tool - c.a).dot(&ab) / ab.norm_squared().max(1e-300)).clamp(0.0, 1.0);
+            let far = (c.a + ab * t - tool).norm() - c.radius;
+            assert!(far >= 0.01 - 1e-12, "{c:?} reaches the tool point");
+        }
     }
 
     #[test]

@@ -1,14 +1,18 @@
-//! Geometry layer: convex obstacles as face planes, boxes, and the exact segment test.
+//! Geometry layer: convex obstacles as face planes, boxes, and the exact segment test; the
+//! capsule-versus-hull distance of the arm's links.
 //!
 //! Everything here is `f64`: it runs once per scene (grid build), never in the colony's hot
 //! loop, and exactness matters more than speed because one wrong segment verdict changes the
-//! grid optimum.
+//! grid optimum. The exception is [`capsule`] (GJK distance), generic over the scalar because
+//! the tracker runs it every control period in its working precision.
 
 mod aabb;
+pub mod capsule;
 mod hull;
 mod polyhedron;
 
 pub use aabb::Aabb;
+pub use capsule::{Capsule, CapsuleDistance, ClosestPoints, hull_distance};
 pub use hull::{HullError, MAX_FACES, MAX_VERTICES};
 pub use polyhedron::{ConvexPolyhedron, Plane};
 

@@ -31,6 +31,7 @@ pub mod generalized;
 pub mod jacobian;
 pub mod model;
 pub mod momentum;
+pub mod shapes;
 
 pub use cholesky::{Cholesky, CholeskyError};
 pub use dh::{
@@ -43,6 +44,7 @@ pub use model::{
     BaseInertia, Body, JointLimit, LinkInertia, Model, ModelError, ModelParams, Mount, Part,
 };
 pub use momentum::MomentumMatrices;
+pub use shapes::{ArmShapes, BaseBox, LinkCapsule, PlacedShapes, ShapeError};
 
 /// Number of joints (and of links) of the arm.
 pub const JOINTS: usize = 7;

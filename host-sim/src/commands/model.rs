@@ -39,6 +39,19 @@ pub fn model_json(m: &LoadedModel) -> serde_json::Value {
         "joint_limits": p.limits.iter().map(|l| json!({
             "lower": l.lower, "upper": l.upper,
         })).collect::<Vec<_>>(),
+        "collision": collision_json(m),
+    })
+}
+
+/// The collision shapes: the base box (base frame) and one capsule per link (link frame i).
+pub fn collision_json(m: &LoadedModel) -> serde_json::Value {
+    let v3 = |v: &nalgebra::Vector3<f64>| vec![v.x, v.y, v.z];
+    let b = m.shapes.base();
+    json!({
+        "base": { "box": { "center": v3(&b.center), "half_extents": v3(&b.half_extents) } },
+        "links": m.shapes.links().iter().map(|c| json!({
+            "capsule": { "from": v3(&c.from), "to": v3(&c.to), "radius": c.radius },
+        })).collect::<Vec<_>>(),
     })
 }
 
@@ -86,6 +99,25 @@ fn model_text(m: &LoadedModel) -> String {
             d.x,
             d.y,
             d.z
+        );
+    }
+    let b = m.shapes.base();
+    s += &format!(
+        "collision shapes:\n  base box (base frame): centre [{:.4}, {:.4}, {:.4}] m, half-extents [{:.4}, {:.4}, {:.4}] m\n",
+        b.center.x, b.center.y, b.center.z, b.half_extents.x, b.half_extents.y, b.half_extents.z
+    );
+    s += "  i  capsule axis in link frame i: from (m)        to (m)              radius (m)\n";
+    for (i, c) in m.shapes.links().iter().enumerate() {
+        s += &format!(
+            "  {}  [{:>7.4}, {:>7.4}, {:>7.4}]  [{:>7.4}, {:>7.4}, {:>7.4}]  {:.4}\n",
+            i + 1,
+            c.from.x,
+            c.from.y,
+            c.from.z,
+            c.to.x,
+            c.to.y,
+            c.to.z,
+            c.radius
         );
     }
     s += &format!(
