@@ -197,7 +197,8 @@ fn triangle<T: RealField + Copy>(a: Vert<T>, b: Vert<T>, c: Vert<T>) -> Simplex<
     let sum = va + vb + vc;
     // A (nearly) collinear triangle has no interior region: its nearest edge decides.
     let scale = ab.norm_squared() * ac.norm_squared();
-    if !(sum > scale * T::default_epsilon() * nalgebra::convert::<f64, T>(16.0)) {
+    let flat = scale * T::default_epsilon() * nalgebra::convert::<f64, T>(16.0);
+    if sum <= flat || !sum.is_finite() {
         return nearer(nearer(segment(a, b), segment(a, c)), segment(b, c));
     }
     let v = vb / sum;
