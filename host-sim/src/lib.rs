@@ -8,6 +8,7 @@
 //! interface (SPEC §7).
 #![forbid(unsafe_code)]
 
+pub mod arm;
 pub mod choice;
 pub mod cli;
 pub mod commands;

@@ -21,6 +21,36 @@ struct FileScene {
     aco: Option<Spanned<FileAco>>,
     #[serde(default)]
     workspace: Option<Spanned<FileWorkspace>>,
+    #[serde(default)]
+    objective: Option<Spanned<FileObjective>>,
+}
+
+/// The optional `[objective]` table (SPEC §7): the objective a command uses by default.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileObjective {
+    kind: Spanned<String>,
+}
+
+/// What a plan is for (SPEC §7): the shortest path for the point (`length`, the paper's
+/// problem), or a motion of the whole free-floating arm (`arm`: every link clear, least
+/// base disturbance).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Objective {
+    /// The shortest path; the tracker follows it with the length law (today's).
+    Length,
+    /// The arm executes it: link clearance and base disturbance (the arm law).
+    Arm,
+}
+
+impl Objective {
+    /// Name used in output and in `[objective] kind`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Objective::Length => "length",
+            Objective::Arm => "arm",
+        }
+    }
 }
 
 /// The optional `[workspace]` table: where the scene sits in the arm's inertial frame.
@@ -116,6 +146,8 @@ pub struct SceneFile {
     pub seed: u64,
     /// `[workspace]`, if the file has one.
     pub workspace: Option<Workspace>,
+    /// `[objective] kind`, if the file has one.
+    pub objective: Option<Objective>,
     /// Points errors found later (grid build, reachability) at the right line.
     locator: Locator,
 }
@@ -200,6 +232,20 @@ impl SceneFile {
                     .unwrap_or([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
             }
         });
+        let objective = match file.objective.as_ref().map(|o| &o.get_ref().kind) {
+            None => None,
+            Some(k) => Some(match k.get_ref().as_str() {
+                "length" => Objective::Length,
+                "arm" => Objective::Arm,
+                other => {
+                    return Err(located(
+                        path,
+                        Some(line_of(&text, k.span().start)),
+                        &format!("objective.kind: expected \"length\" or \"arm\", found {other:?}"),
+                    ));
+                }
+            }),
+        };
         let locator = Locator {
             path: path.to_path_buf(),
             text,
@@ -215,7 +261,18 @@ impl SceneFile {
             improved,
             seed,
             workspace,
+            objective,
             locator,
+        })
+    }
+
+    /// The objective of SPEC §7 when the command line names none: `[objective] kind`, else
+    /// `arm` when the scene is placed in the arm's workspace (`[workspace]`), else `length`.
+    pub fn default_objective(&self) -> Objective {
+        self.objective.unwrap_or(if self.workspace.is_some() {
+            Objective::Arm
+        } else {
+            Objective::Length
         })
     }
 

@@ -81,7 +81,13 @@ fn track_json_has_the_spec_keys_meets_the_targets_and_writes_the_csv() {
     let rows = std::fs::read_to_string(&csv).unwrap();
     let mut lines = rows.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(header.len(), 1 + 7 + 7 + 7 + 3 + 3 + 3);
+    // SPEC §7: the fixed columns first; columns may be added after them.
+    let fixed = 1 + 7 + 7 + 7 + 3 + 3 + 3;
+    assert!(header.len() >= fixed, "{header:?}");
+    assert_eq!(
+        header.get(fixed - 3..fixed),
+        Some(&["error", "manipulability", "lambda2"][..])
+    );
     assert!(header.contains(&"base_qw") && header.contains(&"ref_x") && header.contains(&"ee_z"));
     let body: Vec<&str> = lines.collect();
     assert_eq!(body.len() as u64, samples);

@@ -97,6 +97,11 @@ impl<T: RealField + Copy, const N: usize> Cholesky<T, N> {
 
     /// Solves `A·x = b` by forward then backward substitution.
     pub fn solve_vector(&self, b: &SVector<T, N>) -> SVector<T, N> {
+        self.backward(&self.forward(b))
+    }
+
+    /// `L⁻¹·b` (forward substitution).
+    pub fn forward(&self, b: &SVector<T, N>) -> SVector<T, N> {
         let l = &self.l;
         let mut y = *b;
         for i in 0..N {
@@ -106,6 +111,13 @@ impl<T: RealField + Copy, const N: usize> Cholesky<T, N> {
             }
             set_el(&mut y, i, 0, s / el(l, i, i));
         }
+        y
+    }
+
+    /// `L⁻ᵀ·b` (backward substitution).
+    pub fn backward(&self, b: &SVector<T, N>) -> SVector<T, N> {
+        let l = &self.l;
+        let mut y = *b;
         for i in (0..N).rev() {
             let mut s = el(&y, i, 0);
             for k in (i + 1)..N {

@@ -24,11 +24,18 @@
 //! heap or panics; every loop is bounded by the joint count, the sub-step count or an
 //! iteration cap given in the configuration.
 
+pub mod arm_law;
+pub mod arm_rows;
+pub mod clearance;
 pub mod dls;
 pub mod initial;
 pub mod integrate;
+pub mod ldp;
 pub mod limits;
+pub mod nullspace;
+pub mod posture;
 pub mod profile;
+pub mod swivel;
 pub mod tracker;
 pub mod workspace;
 
@@ -36,13 +43,17 @@ use core::fmt;
 
 use nalgebra::SMatrix;
 
-use crate::kinematics::{DlsError, JOINTS, KinematicsError};
+use crate::kinematics::{Body, DlsError, JOINTS, KinematicsError};
 
+pub use arm_law::{ArmLawConfig, ArmRates, Relaxed, arm_rates, rotation_vector};
+pub use clearance::{ArmScene, Nearest, Obstacle, Proximity};
 pub use dls::{PositionStep, position_dls};
 pub use initial::{InitialConfig, InitialSolution, solve_initial};
 pub use integrate::{advance, exp_map};
 pub use limits::{LimitMargin, guard_angles, limit_margin, scale_rates, secondary_rates};
+pub use posture::{StartChoice, StartConfig, choose_start, look_ahead};
 pub use profile::Segment;
+pub use swivel::{SwivelFrame, swivel_configuration};
 pub use tracker::{Sample, Tracker, TrackerConfig};
 pub use workspace::{Placement, ReachReport, check_reach, reach_bound, shoulder};
 
@@ -86,6 +97,27 @@ pub enum TrackError {
     Kinematics(KinematicsError),
     /// The damped least-squares step failed.
     Dls(DlsError),
+    /// A body came closer to an obstacle than the required clearance.
+    Collision {
+        /// The body.
+        body: Body,
+        /// The obstacle (1-based, scene order).
+        obstacle: u8,
+        /// Its clearance (m).
+        clearance: f32,
+        /// The required clearance (m).
+        required: f32,
+        /// Time since tracking started (s).
+        time: f32,
+    },
+    /// The arm law's constrained least squares failed even with every relaxation.
+    Qp(ldp::QpError),
+    /// The arm law held the end-effector still for longer than [`tracker::STALL_TIME`]: it
+    /// cannot go on along the path.
+    Stalled {
+        /// Time since tracking started (s).
+        time: f32,
+    },
 }
 
 impl fmt::Display for TrackError {
@@ -114,6 +146,24 @@ impl fmt::Display for TrackError {
             ),
             Self::Kinematics(e) => write!(f, "kinematics: {e}"),
             Self::Dls(e) => write!(f, "damped least squares: {e}"),
+            Self::Collision {
+                body,
+                obstacle,
+                clearance,
+                required,
+                time,
+            } => write!(
+                f,
+                "{body} cannot stay clear of obstacle {obstacle}: {:.1} mm at t = {time:.2} s \
+                 (needs {:.1} mm)",
+                clearance * 1e3,
+                required * 1e3
+            ),
+            Self::Qp(e) => write!(f, "arm law: {e}"),
+            Self::Stalled { time } => write!(
+                f,
+                "the arm cannot go on along the path while keeping clear (stopped at t = {time:.2} s)"
+            ),
         }
     }
 }

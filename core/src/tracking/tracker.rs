@@ -15,13 +15,25 @@
 //!    both recorded.
 //! 6. Joints and base advanced over `dt` ([`super::advance`]).
 //!
+//! That is the **length law** (the paper's problem: only the point matters), and steps 3-4
+//! are all it does with the redundancy. Given an [`ArmScene`] ([`Tracker::with_scene`]), the
+//! tracker also measures every body's clearance at every sample (reported, not acted on);
+//! with an [`ArmLawConfig`] too it runs the **arm law** of [`super::arm_law`] in step 3
+//! instead (clearance dampers and joint bounds as constraints, least base rotation as the
+//! objective, all in the null space of the position task), and stops with
+//! [`TrackError::Collision`] as soon as a body is closer to an obstacle than required.
+//!
 //! The returned [`Sample`] describes the state at `t_k` and the rates applied from it.
 
-use nalgebra::{RealField, Vector3};
+use nalgebra::{RealField, UnitQuaternion, Vector3};
 
+use super::arm_law::{ArmInput, ArmLawConfig, Relaxed, arm_rates, nearest_at, rotation_vector};
+use super::clearance::{ArmScene, Nearest};
 use super::limits::{guard_angles, limit_margin, scale_rates, secondary_rates};
-use super::{Segment, TrackError, advance, position_dls, position_rows, to_f32};
-use crate::kinematics::{BasePose, DampingRule, JOINTS, JointVector, Model, Vector6, c};
+use super::{Segment, TrackError, advance, position_dls, position_rows, to_f32, to_f64};
+use crate::kinematics::{
+    BasePose, DampingRule, JOINTS, JointVector, KinematicState, Model, Vector6, c,
+};
 
 /// Manipulability threshold `w0` of the reference damping (m³).
 pub const REFERENCE_W0: f64 = 0.05;
@@ -145,14 +157,27 @@ pub struct Sample<T: nalgebra::Scalar> {
     pub guarded: u8,
     /// Smallest joint-limit margin at `q` (rad) and its joint.
     pub margin: super::LimitMargin<T>,
+    /// Base rotation since the start (rotation vector, rad, inertial) at the sample.
+    pub attitude: Vector3<T>,
+    /// The nearest (body, obstacle) pair at the sample, when the tracker has a scene.
+    pub nearest: Option<Nearest<T>>,
+    /// Rows the arm law dropped ([`Relaxed::None`] for the length law).
+    pub relaxed: Relaxed,
+    /// Damper rows the arm law used (0 for the length law).
+    pub dampers: u8,
+    /// Factor by which the arm law slowed the reference in this period (1: full speed).
+    pub time_scale: T,
 }
 
-/// The tracking loop's state. Holds the model by reference; no heap.
+/// The tracking loop's state. Holds the model (and the scene) by reference; no heap.
 #[derive(Clone, Copy, Debug)]
 pub struct Tracker<'m, T: RealField + Copy> {
     model: &'m Model<T>,
     config: TrackerConfig<T>,
     damping: DampingRule<T>,
+    scene: Option<ArmScene<'m, T>>,
+    law: Option<ArmLawConfig<T>>,
+    attitude0: UnitQuaternion<T>,
     q: JointVector<T>,
     base: BasePose<T>,
     posture: JointVector<T>,
@@ -160,7 +185,15 @@ pub struct Tracker<'m, T: RealField + Copy> {
     segment_steps: u32,
     step_in_segment: u32,
     total_steps: u64,
+    /// Path clock within the segment under the arm law (s), which may run slow.
+    path_time: T,
+    /// Periods in a row in which the path clock did not advance.
+    stalled: u32,
 }
+
+/// Time (s) the arm law may hold the path clock still before the run is refused
+/// ([`TrackError::Stalled`]).
+pub const STALL_TIME: f64 = 10.0;
 
 impl<'m, T: RealField + Copy> Tracker<'m, T> {
     /// A tracker at rest in `(q, base)`; the posture of the secondary task is `q`. The first
@@ -183,6 +216,9 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
             model,
             config,
             damping,
+            scene: None,
+            law: None,
+            attitude0: base.orientation,
             q,
             base,
             posture: q,
@@ -190,12 +226,52 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
             segment_steps: 0,
             step_in_segment: 0,
             total_steps: 0,
+            path_time: T::zero(),
+            stalled: 0,
         })
+    }
+
+    /// Measures every body's clearance from `scene`'s obstacles at every sample; with
+    /// `law`, follows with the arm law instead of the length law and refuses a state closer
+    /// than the scene's required clearance (also the initial one).
+    pub fn with_scene(
+        mut self,
+        scene: ArmScene<'m, T>,
+        law: Option<ArmLawConfig<T>>,
+    ) -> Result<Self, TrackError> {
+        if let Some(l) = &law {
+            l.validate()?;
+        }
+        self.scene = Some(scene);
+        self.law = law;
+        let ks = self.model.evaluate(&self.base, &self.q)?;
+        self.check_clear(&ks)?;
+        Ok(self)
     }
 
     /// The settings.
     pub fn config(&self) -> &TrackerConfig<T> {
         &self.config
+    }
+
+    /// The nearest pair at `ks`; an error under the arm law when it is too close.
+    fn check_clear(&self, ks: &KinematicState<T>) -> Result<Option<Nearest<T>>, TrackError> {
+        let Some(scene) = &self.scene else {
+            return Ok(None);
+        };
+        let nearest = nearest_at(scene, ks);
+        if let (Some(n), Some(_)) = (&nearest, &self.law) {
+            if n.clearance < scene.required() || !n.clearance.is_finite() {
+                return Err(TrackError::Collision {
+                    body: n.body,
+                    obstacle: n.obstacle.saturating_add(1),
+                    clearance: to_f32(n.clearance),
+                    required: to_f32(scene.required()),
+                    time: to_f32(self.time()),
+                });
+            }
+        }
+        Ok(nearest)
     }
 
     /// Current joint angles (rad).
@@ -208,7 +284,7 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
         self.base
     }
 
-    /// Time since tracking started (s).
+    /// Time since tracking started (s): control periods times `dt`.
     pub fn time(&self) -> T {
         self.config.dt * c::<T>(self.total_steps as f64)
     }
@@ -218,6 +294,7 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
         self.segment_steps = segment.steps(self.config.dt);
         self.segment = segment;
         self.step_in_segment = 0;
+        self.path_time = T::zero();
     }
 
     /// Starts the straight segment `from → to` at the configured speed.
@@ -232,14 +309,20 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
         &self.segment
     }
 
-    /// Control periods the current segment takes.
+    /// Control periods the current segment takes at full speed (the arm law may take more).
     pub fn segment_steps(&self) -> u32 {
         self.segment_steps
     }
 
-    /// True once the reference has reached the segment's end.
+    /// True once the reference has reached the segment's end: after
+    /// [`Tracker::segment_steps`] periods under the length law, when the (possibly slowed)
+    /// path clock reaches the segment's duration under the arm law.
     pub fn segment_finished(&self) -> bool {
-        self.step_in_segment >= self.segment_steps
+        if self.law.is_some() {
+            self.path_time >= self.segment.duration() || self.segment_steps == 0
+        } else {
+            self.step_in_segment >= self.segment_steps
+        }
     }
 
     /// Runs one control period (module docs) and returns what happened in it.
@@ -249,7 +332,11 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
         let limits = &model.params().limits;
         let ks = model.evaluate(&self.base, &self.q)?;
         let x = ks.fk.end_effector.position;
-        let t0 = cfg.dt * c::<T>(f64::from(self.step_in_segment));
+        let t0 = if self.law.is_some() {
+            self.path_time
+        } else {
+            cfg.dt * c::<T>(f64::from(self.step_in_segment))
+        };
         let r0 = self.segment.position(t0);
         let r1 = self.segment.position(t0 + cfg.dt);
         let e = r0 - x;
@@ -262,16 +349,35 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
             });
         }
         let xdot = (r1 - r0) / cfg.dt + e * cfg.gain;
-        let z = secondary_rates(
-            limits,
-            &cfg.rate_limits,
-            &self.q,
-            &self.posture,
-            cfg.posture_gain,
-            cfg.limit_zone,
-        );
-        let j = position_rows(&ks.jstar);
-        let s = position_dls(&j, &xdot, &z, &self.damping)?;
+        let nearest = self.check_clear(&ks)?;
+        let attitude = rotation_vector(&self.base.orientation, &self.attitude0);
+        let s = match (&self.law, &self.scene) {
+            (Some(law), Some(scene)) => {
+                let feedforward = (r1 - r0) / cfg.dt;
+                let feedback = e * cfg.gain;
+                let input = ArmInput {
+                    ks: &ks,
+                    q: &self.q,
+                    posture: &self.posture,
+                    attitude: &attitude,
+                    feedforward: &feedforward,
+                    feedback: &feedback,
+                };
+                arm_rates(model, &cfg, &self.damping, law, scene, &input)?
+            }
+            _ => {
+                let z = secondary_rates(
+                    limits,
+                    &cfg.rate_limits,
+                    &self.q,
+                    &self.posture,
+                    cfg.posture_gain,
+                    cfg.limit_zone,
+                );
+                let j = position_rows(&ks.jstar);
+                position_dls(&j, &xdot, &z, &self.damping)?.into()
+            }
+        };
         let (scaled, rate_scale) = scale_rates(&s.qdot, &cfg.rate_limits);
         let (qdot, guarded) = guard_angles(limits, &self.q, &scaled, cfg.dt, cfg.limit_guard);
         let base_twist = ks.base_twist_per_qdot * qdot;
@@ -295,10 +401,28 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
             rate_scale,
             guarded,
             margin: limit_margin(limits, &self.q),
+            attitude,
+            nearest,
+            relaxed: s.relaxed,
+            dampers: s.dampers,
+            time_scale: s.scale,
         };
         let (base, q) = advance(model, &self.base, &self.q, &qdot, cfg.dt, cfg.substeps)?;
         self.base = base;
         self.q = q;
+        if self.law.is_some() {
+            self.path_time += cfg.dt * s.scale;
+            self.stalled = if s.scale > T::zero() {
+                0
+            } else {
+                self.stalled.saturating_add(1)
+            };
+            if to_f64(cfg.dt) * f64::from(self.stalled) > STALL_TIME && !self.segment_finished() {
+                return Err(TrackError::Stalled {
+                    time: to_f32(self.time()),
+                });
+            }
+        }
         self.step_in_segment = self.step_in_segment.saturating_add(1);
         self.total_steps = self.total_steps.saturating_add(1);
         Ok(sample)

@@ -16,10 +16,11 @@ use std::path::PathBuf;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde_json::json;
-use spacearm_core::kinematics::{BasePose, JointVector, Model};
+use spacearm_core::kinematics::{ArmShapes, BasePose, Body, JointVector, Model};
 use spacearm_core::tracking::{
-    InitialConfig, Placement, ReachReport, Sample, Segment, TrackError, Tracker, TrackerConfig,
-    check_reach, limit_margin, solve_initial,
+    ArmLawConfig, ArmScene, InitialConfig, Placement, ReachReport, Relaxed, Sample, Segment,
+    StartChoice, StartConfig, TrackError, Tracker, TrackerConfig, check_reach, choose_start,
+    limit_margin, solve_initial,
 };
 
 use crate::choice::parser;
@@ -30,7 +31,7 @@ use crate::model_file::load_model;
 use crate::output::{Mode, Report, points_json};
 use crate::planner::{Prepared, Request, config_for};
 use crate::plot::track::TrackFigure;
-use crate::scene_file::{SceneFile, Workspace};
+use crate::scene_file::{Objective, SceneFile, Workspace};
 use spacearm_core::params::{Algorithm, Heuristic, KernelKind};
 
 /// Home pose the initial solve starts from (degrees): shoulder pitched 45° toward +x, elbow
@@ -53,6 +54,11 @@ pub struct TrackArgs {
     /// Planner whose path is tracked.
     #[arg(long, value_parser = parser::<Algorithm>(), default_value_t = Algorithm::Improved)]
     pub algorithm: Algorithm,
+    /// `length`: follow the point only (the paper's problem, the length law); `arm`: keep
+    /// every link clear and the base as still as possible (the arm law). Default: the
+    /// scene's `[objective] kind`, else `arm` with a `[workspace]` table, else `length`.
+    #[arg(long, value_enum)]
+    pub objective: Option<Objective>,
     /// Seed; default: the scene file's `[aco] seed` (else 1).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -103,8 +109,10 @@ pub struct TrackRun {
     pub waypoints: Vec<Vector3<f64>>,
     /// Reach check.
     pub reach: ReachReport<f64>,
-    /// Initial joint angles, solve iterations and residual (m).
+    /// Initial joint angles, solve iterations and residual (m) of the nearest solution.
     pub initial: (JointVector<f64>, u16, f64),
+    /// The arm law's choice of start posture (`None` under the length law).
+    pub start: Option<StartChoice<f64>>,
     /// One sample per control period.
     pub samples: Vec<Sample<f64>>,
     /// Final joint angles.
@@ -115,6 +123,8 @@ pub struct TrackRun {
     pub final_position: Vector3<f64>,
     /// Summary figures.
     pub summary: Summary,
+    /// The clearance every body had to keep (m): the scene's, scaled into the workspace.
+    pub required_clearance_m: f64,
 }
 
 /// The figures of the report.
@@ -158,6 +168,16 @@ pub struct Summary {
     pub guarded_samples: usize,
     /// Rotation of the end-effector between start and end (deg; orientation is free).
     pub end_effector_rotation_deg: f64,
+    /// Final base rotation vector in the inertial (= initial base) frame (deg): the split
+    /// of the drift by base axis.
+    pub base_attitude_drift_axis_deg: [f64; 3],
+    /// Smallest body-to-obstacle clearance over every sample (m), with its body, obstacle
+    /// (1-based) and time; `None` without obstacles.
+    pub min_link_clearance: Option<(f64, Body, u8, f64)>,
+    /// Samples where the arm law softened its clearance dampers / dropped its rate bounds.
+    pub relaxed_samples: [usize; 2],
+    /// Most damper rows in one sample.
+    pub max_dampers: u8,
 }
 
 fn angle_deg(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
@@ -186,8 +206,9 @@ fn core_error(scene: &SceneFile, e: &TrackError) -> CliError {
 
 /// Places `path` (scene units) by `workspace`, checks it against `reach_fraction` of the
 /// reach, solves the initial configuration from [`HOME_POSE_DEG`] with the base held at the
-/// origin, tracks every segment with `config`, and holds `hold` seconds at the goal. The
-/// library entry point of `track`; every failure is bad input (exit 2).
+/// origin, tracks every segment with `config` and the length law, and holds `hold` seconds
+/// at the goal. The library entry point of `track --objective length` without the clearance
+/// report; every failure is bad input (exit 2).
 #[allow(clippy::too_many_arguments)]
 pub fn track_path(
     model: &Model<f64>,
@@ -198,6 +219,43 @@ pub fn track_path(
     hold: f64,
     reach_fraction: f64,
 ) -> Result<TrackRun, CliError> {
+    let setup = TrackSetup {
+        model,
+        shapes: None,
+        law: None,
+        config: *config,
+        hold,
+        reach_fraction,
+    };
+    track(&setup, scene, workspace, path)
+}
+
+/// What [`track`] runs with.
+#[derive(Clone, Copy, Debug)]
+pub struct TrackSetup<'a> {
+    /// The arm.
+    pub model: &'a Model<f64>,
+    /// Its collision shapes: with them every body's clearance is measured at every sample.
+    pub shapes: Option<&'a ArmShapes<f64>>,
+    /// The arm law (needs `shapes`); `None`: the length law.
+    pub law: Option<ArmLawConfig<f64>>,
+    /// Tracker settings.
+    pub config: TrackerConfig<f64>,
+    /// Time held at the goal (s).
+    pub hold: f64,
+    /// Share of the reach a waypoint may use.
+    pub reach_fraction: f64,
+}
+
+/// [`track_path`] with the options of `setup`: the clearance of every body measured when
+/// `setup.shapes` is given, the arm law when `setup.law` is.
+pub fn track(
+    setup: &TrackSetup<'_>,
+    scene: &SceneFile,
+    workspace: &Workspace,
+    path: &[[f64; 3]],
+) -> Result<TrackRun, CliError> {
+    let model = setup.model;
     let rot = Matrix3::from_fn(|i, j| workspace.rotation[i][j]);
     let placement = Placement::new_checked(workspace.scale, Vector3::from(workspace.origin), rot)
         .map_err(|e| core_error(scene, &e))?;
@@ -206,25 +264,60 @@ pub fn track_path(
         .map(|p| placement.to_inertial(&Vector3::from(*p)))
         .collect();
     let base0 = BasePose::identity();
-    let reach = check_reach(model, &base0, &waypoints, reach_fraction)
+    let reach = check_reach(model, &base0, &waypoints, setup.reach_fraction)
         .map_err(|e| core_error(scene, &e))?;
-    let start = *waypoints
+    let first = *waypoints
         .first()
         .ok_or_else(|| CliError::internal("empty path"))?;
     let init = solve_initial(
         model,
         &base0,
         &home_pose(),
-        &start,
+        &first,
         &InitialConfig::reference(),
     )
     .map_err(|e| core_error(scene, &e))?;
+    let obstacles = crate::arm::place_obstacles(scene, &placement);
+    let required = scene.scene.params().clearance * workspace.scale;
+    let arm = match setup.shapes {
+        Some(shapes) => Some(
+            ArmScene::new_checked(shapes, &obstacles, required)
+                .map_err(|e| core_error(scene, &e))?,
+        ),
+        None => None,
+    };
+    // The arm law starts from the swivel position its look-ahead predicts best.
+    let start = match (&arm, &setup.law) {
+        (Some(a), Some(law)) => Some(
+            choose_start(
+                model,
+                &setup.config,
+                law,
+                a,
+                &base0,
+                &init.q,
+                &waypoints,
+                setup.hold,
+                &StartConfig::reference(),
+            )
+            .map_err(|e| core_error(scene, &e))?,
+        ),
+        _ => None,
+    };
+    let q0 = start.map_or(init.q, |s| s.q);
     let mut tracker =
-        Tracker::new(model, *config, init.q, base0).map_err(|e| core_error(scene, &e))?;
+        Tracker::new(model, setup.config, q0, base0).map_err(|e| core_error(scene, &e))?;
+    if let Some(a) = arm {
+        tracker = tracker
+            .with_scene(a, setup.law)
+            .map_err(|e| core_error(scene, &e))?;
+    }
     let mut samples = Vec::new();
     let fail = |e: TrackError| core_error(scene, &e);
+    // The arm law may slow down along a segment (it then takes more periods than
+    // `segment_steps`); the core refuses a run that stops for good (`Stalled`).
     let run_segment = |t: &mut Tracker<'_, f64>, out: &mut Vec<Sample<f64>>| {
-        for _ in 0..t.segment_steps() {
+        while !t.segment_finished() {
             out.push(t.step().map_err(fail)?);
         }
         Ok::<(), CliError>(())
@@ -233,20 +326,20 @@ pub fn track_path(
         tracker.line_to(w[0], w[1]).map_err(fail)?;
         run_segment(&mut tracker, &mut samples)?;
     }
-    let goal = *waypoints.last().unwrap_or(&start);
-    tracker.set_segment(Segment::hold(goal, hold).map_err(fail)?);
+    let goal = *waypoints.last().unwrap_or(&first);
+    tracker.set_segment(Segment::hold(goal, setup.hold).map_err(fail)?);
     run_segment(&mut tracker, &mut samples)?;
 
     let final_q = tracker.q();
     let final_base = tracker.base();
     let fk_end = model.forward(&final_base, &final_q);
     let final_position = fk_end.end_effector.position;
-    let fk_start = model.forward(&base0, &init.q);
+    let fk_start = model.forward(&base0, &q0);
     let summary = summarise(
         model,
         &samples,
         &base0,
-        &init.q,
+        &q0,
         (&final_base, &final_q),
         (goal - final_position).norm(),
         fk_start.end_effector.rotation,
@@ -256,12 +349,14 @@ pub fn track_path(
     Ok(TrackRun {
         waypoints,
         reach,
-        initial: (init.q, init.iterations, init.residual),
+        initial: (q0, init.iterations, init.residual),
+        start,
         samples,
         final_q,
         final_base,
         final_position,
         summary,
+        required_clearance_m: required,
     })
 }
 
@@ -309,8 +404,18 @@ fn summarise(
         s.min_manipulability = s.min_manipulability.min(x.manipulability);
         s.damped_samples += usize::from(x.lambda_squared > 0.0);
         s.max_joint_rate = s.max_joint_rate.max(x.qdot.amax());
-        s.rate_limited_samples += usize::from(x.rate_scale < 1.0);
+        // The arm law solves with the rate bounds as constraints: a scale within rounding of 1
+        // is not a limited sample.
+        s.rate_limited_samples += usize::from(x.rate_scale < 1.0 - 1e-9);
         s.guarded_samples += usize::from(x.guarded > 0);
+        if let Some(n) = &x.nearest {
+            if s.min_link_clearance.is_none_or(|m| n.clearance < m.0) {
+                s.min_link_clearance = Some((n.clearance, n.body, n.obstacle + 1, x.time));
+            }
+        }
+        s.relaxed_samples[0] += usize::from(x.relaxed == Relaxed::Clearance);
+        s.relaxed_samples[1] += usize::from(x.relaxed == Relaxed::RateBounds);
+        s.max_dampers = s.max_dampers.max(x.dampers);
     }
     let (base_end, q_end) = end;
     let m_end = limit_margin(&model.params().limits, q_end);
@@ -322,6 +427,8 @@ fn summarise(
         .com_drift_m
         .max((system_com(model, base_end, q_end) - com0).norm());
     s.base_attitude_drift_deg = angle_deg(&base0.orientation, &base_end.orientation);
+    let theta = spacearm_core::tracking::rotation_vector(&base_end.orientation, &base0.orientation);
+    s.base_attitude_drift_axis_deg = [theta.x, theta.y, theta.z].map(f64::to_degrees);
     s.max_base_attitude_drift_deg = s.max_base_attitude_drift_deg.max(s.base_attitude_drift_deg);
     s.base_position_drift_m = (base_end.position - base0.position).norm();
     let rel = |r: f64, scale: f64| if scale > 0.0 { r / scale } else { r };
@@ -343,7 +450,8 @@ pub fn trajectory_csv(samples: &[Sample<f64>]) -> String {
         let _ = write!(out, ",qdot{i}");
     }
     out += ",base_x,base_y,base_z,base_qw,base_qx,base_qy,base_qz,ee_x,ee_y,ee_z,ref_x,ref_y,ref_z,\
-            error,manipulability,lambda2\n";
+            error,manipulability,lambda2,min_link_clearance,nearest_body,nearest_obstacle,\
+            base_rot_x,base_rot_y,base_rot_z\n";
     for s in samples {
         let mut row = format!("{}", s.time);
         for v in s.q.iter().chain(s.qdot.iter()) {
@@ -369,6 +477,21 @@ pub fn trajectory_csv(samples: &[Sample<f64>]) -> String {
             s.manipulability,
             s.lambda_squared,
         ] {
+            let _ = write!(row, ",{v}");
+        }
+        // Added columns (SPEC §7 allows them after the fixed ones): nearest pair, base
+        // rotation vector (rad, inertial). Body 0 is the base, 1..=7 the links.
+        match &s.nearest {
+            Some(n) => {
+                let body = match n.body {
+                    Body::Base => 0,
+                    Body::Link(i) => i,
+                };
+                let _ = write!(row, ",{},{body},{}", n.clearance, n.obstacle + 1);
+            }
+            None => row += ",nan,0,0",
+        }
+        for v in s.attitude.iter() {
             let _ = write!(row, ",{v}");
         }
         out += &row;
@@ -411,6 +534,7 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
     let plan = crate::planner::run(&prepared, &req)?;
     let file = &prepared.file;
     let workspace = file.workspace.unwrap_or(Workspace::PAPER);
+    let objective = a.objective.unwrap_or_else(|| file.default_objective());
     let mut config = TrackerConfig::<f64>::reference();
     config.speed = a.speed;
     config.dt = a.dt;
@@ -418,15 +542,16 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
     if config.gain * config.dt > 1.0 {
         config.gain = 1.0 / config.dt;
     }
-    let r = track_path(
-        &model.model,
-        file,
-        &workspace,
-        &plan.world,
-        &config,
-        a.hold,
-        a.reach_fraction,
-    )?;
+    let law = (objective == Objective::Arm).then(ArmLawConfig::<f64>::reference);
+    let setup = TrackSetup {
+        model: &model.model,
+        shapes: Some(&model.shapes),
+        law,
+        config,
+        hold: a.hold,
+        reach_fraction: a.reach_fraction,
+    };
+    let r = track(&setup, file, &workspace, &plan.world)?;
     if let Some(path) = &a.csv {
         let mut f = std::fs::File::create(path)
             .map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))?;
@@ -508,17 +633,48 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
         "end_effector_rotation_deg": s.end_effector_rotation_deg,
         "path_length_m": plan.length * workspace.scale,
     });
+    let arm = json!({
+        "objective": objective.name(),
+        "min_link_clearance_m": s.min_link_clearance.map(|m| m.0),
+        "min_link_clearance_body": s.min_link_clearance.map(|m| m.1.to_string()),
+        "min_link_clearance_obstacle": s.min_link_clearance.map(|m| m.2),
+        "min_link_clearance_time_s": s.min_link_clearance.map(|m| m.3),
+        "required_clearance_m": r.required_clearance_m,
+        "base_attitude_drift_axis_deg": s.base_attitude_drift_axis_deg.to_vec(),
+        "clearance_softened_samples": s.relaxed_samples[0],
+        "rate_bounds_dropped_samples": s.relaxed_samples[1],
+        "max_damper_rows": s.max_dampers,
+        "start_posture": r.start.map(|c| json!({
+            "swivel_deg": c.swivel.to_degrees(),
+            "feasible": c.feasible,
+            "predicted_drift_deg": c.predicted_drift.to_degrees(),
+            "predicted_min_link_clearance_m": c.predicted_clearance,
+            "candidates_clear": c.candidates.0,
+            "candidates_feasible": c.candidates.1,
+        })),
+        "arm_law": law.map(|l| json!({
+            "margin_m": l.margin,
+            "influence_m": l.influence,
+            "damper_time_constant_s": l.time_constant,
+            "rate_weight": l.rate_weight,
+            "attitude_gain_per_s": l.attitude_gain,
+        })),
+    });
+    if let (Some(obj), Some(add)) = (json.as_object_mut(), arm.as_object()) {
+        obj.extend(add.clone());
+    }
     if a.plot.is_some() {
         json["plots"] = json!(plots);
     }
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "scene      {} ({} path, seed {seed}, {} waypoints, {:.3} m long)",
+        "scene      {} ({} path, seed {seed}, {} waypoints, {:.3} m long), objective {}",
         file.name,
         a.algorithm.name(),
         r.waypoints.len(),
-        plan.length * workspace.scale
+        plan.length * workspace.scale,
+        objective.name()
     );
     let _ = writeln!(
         text,
@@ -542,12 +698,27 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
         .iter()
         .map(|x| format!("{:.1}", x.to_degrees()))
         .collect();
-    let _ = writeln!(
-        text,
-        "initial q  [{}] deg ({} iterations, base held)",
-        qs.join(", "),
-        r.initial.1
-    );
+    match &r.start {
+        Some(c) => {
+            let _ = writeln!(
+                text,
+                "initial q  [{}] deg (swivel {:.0} deg from the nearest solution; look-ahead: {} of {} clear starts reach the goal, predicted drift {:.3} deg)",
+                qs.join(", "),
+                c.swivel.to_degrees(),
+                c.candidates.1,
+                c.candidates.0,
+                c.predicted_drift.to_degrees()
+            );
+        }
+        None => {
+            let _ = writeln!(
+                text,
+                "initial q  [{}] deg ({} iterations, base held)",
+                qs.join(", "),
+                r.initial.1
+            );
+        }
+    }
     let _ = writeln!(
         text,
         "run        {:.2} s, {} samples at {} s, peak speed {} m/s",
@@ -567,11 +738,27 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
         s.rate_limited_samples,
         s.guarded_samples
     );
+    let [ax, ay, az] = s.base_attitude_drift_axis_deg;
     let _ = writeln!(
         text,
-        "base       attitude drift {:.4} deg (max {:.4}), position drift {:.4} m",
+        "base       attitude drift {:.4} deg (max {:.4}; about x/y/z {ax:.4}/{ay:.4}/{az:.4}), position drift {:.4} m",
         s.base_attitude_drift_deg, s.max_base_attitude_drift_deg, s.base_position_drift_m
     );
+    if let Some((m, body, obstacle, t)) = s.min_link_clearance {
+        let _ = writeln!(
+            text,
+            "links      min clearance {:.2} mm ({body}, obstacle {obstacle}, t = {t:.2} s), required {:.2} mm{}",
+            m * 1e3,
+            r.required_clearance_m * 1e3,
+            match objective {
+                Objective::Arm => format!(
+                    "; dampers softened in {} samples, rate bounds dropped in {}",
+                    s.relaxed_samples[0], s.relaxed_samples[1]
+                ),
+                Objective::Length => " (reported, not enforced)".to_string(),
+            }
+        );
+    }
     let _ = writeln!(
         text,
         "momentum   max residual {:.2e} of scale (P {:.3e} kg m/s, L {:.3e} kg m^2/s); system CoM drift {:.2e} m",
