@@ -4,7 +4,7 @@
 use crate::error::CliError;
 use serde::Deserialize;
 use spacearm_core::colony::ColonyConfig;
-use spacearm_core::params::{Choice, MainAxis, Preset, SceneParams};
+use spacearm_core::params::{Choice, MainAxis, Objective, Preset, SceneParams};
 use spacearm_core::scene::{Scene, SceneError, SceneField};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -30,27 +30,6 @@ struct FileScene {
 #[serde(deny_unknown_fields)]
 struct FileObjective {
     kind: Spanned<String>,
-}
-
-/// What a plan is for (SPEC §7): the shortest path for the point (`length`, the paper's
-/// problem), or a motion of the whole free-floating arm (`arm`: every link clear, least
-/// base disturbance).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Objective {
-    /// The shortest path; the tracker follows it with the length law (today's).
-    Length,
-    /// The arm executes it: link clearance and base disturbance (the arm law).
-    Arm,
-}
-
-impl Objective {
-    /// Name used in output and in `[objective] kind`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Objective::Length => "length",
-            Objective::Arm => "arm",
-        }
-    }
 }
 
 /// The optional `[workspace]` table: where the scene sits in the arm's inertial frame.
@@ -234,17 +213,16 @@ impl SceneFile {
         });
         let objective = match file.objective.as_ref().map(|o| &o.get_ref().kind) {
             None => None,
-            Some(k) => Some(match k.get_ref().as_str() {
-                "length" => Objective::Length,
-                "arm" => Objective::Arm,
-                other => {
-                    return Err(located(
-                        path,
-                        Some(line_of(&text, k.span().start)),
-                        &format!("objective.kind: expected \"length\" or \"arm\", found {other:?}"),
-                    ));
-                }
-            }),
+            Some(k) => Some(Objective::from_name(k.get_ref()).ok_or_else(|| {
+                located(
+                    path,
+                    Some(line_of(&text, k.span().start)),
+                    &format!(
+                        "objective.kind: expected \"length\" or \"arm\", found {:?}",
+                        k.get_ref()
+                    ),
+                )
+            })?),
         };
         let locator = Locator {
             path: path.to_path_buf(),

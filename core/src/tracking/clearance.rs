@@ -23,7 +23,7 @@ use crate::geometry::{MAX_VERTICES, hull_distance};
 use crate::kinematics::{ArmShapes, Body, JOINTS, KinematicState, PlacedShapes, el};
 
 /// Most obstacles an [`ArmScene`] takes (the scene's capacity).
-pub const MAX_OBSTACLES: usize = crate::scene::MAX_OBSTACLES;
+pub const MAX_OBSTACLES: usize = crate::params::MAX_OBSTACLES;
 /// Bodies checked: the base and the seven links.
 pub const BODIES: usize = JOINTS + 1;
 

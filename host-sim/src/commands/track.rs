@@ -31,8 +31,8 @@ use crate::model_file::load_model;
 use crate::output::{Mode, Report, points_json};
 use crate::planner::{Prepared, Request, config_for};
 use crate::plot::track::TrackFigure;
-use crate::scene_file::{Objective, SceneFile, Workspace};
-use spacearm_core::params::{Algorithm, Heuristic, KernelKind};
+use crate::scene_file::{SceneFile, Workspace};
+use spacearm_core::params::{Algorithm, Heuristic, KernelKind, Objective};
 
 /// Home pose the initial solve starts from (degrees): shoulder pitched 45° toward +x, elbow
 /// bent 70°, wrist pitched 20°, roll joints at 0.
@@ -57,7 +57,7 @@ pub struct TrackArgs {
     /// `length`: follow the point only (the paper's problem, the length law); `arm`: keep
     /// every link clear and the base as still as possible (the arm law). Default: the
     /// scene's `[objective] kind`, else `arm` with a `[workspace]` table, else `length`.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = parser::<Objective>())]
     pub objective: Option<Objective>,
     /// Seed; default: the scene file's `[aco] seed` (else 1).
     #[arg(long)]
