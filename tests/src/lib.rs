@@ -27,10 +27,13 @@
 //! 1e-9 of the scene size); graph answers are computed both ways so that a test can tell a
 //! real disagreement from a boundary case.
 
+pub mod arm_ref;
+pub mod clearance_ref;
 pub mod frames;
 pub mod fuzz;
 pub mod kinematics_ref;
 pub mod qemu;
+pub mod scenes;
 
 use std::collections::BTreeSet;
 
