@@ -37,7 +37,9 @@
 //!    Jacobian, the momentum matrices and the Generalized Jacobian J* of the paper's eq. (1),
 //!    generic over `f32`/`f64`.
 //! 2. [`tracking`]: follows a planned path with that arm: damped least squares on J*, joint
-//!    limits, and the reacting free-floating base integrated.
+//!    limits, and the reacting free-floating base integrated; the arm law keeps every link
+//!    clear (GJK distances of the links' capsules) and the base still in the task's null
+//!    space.
 //!
 //! ## One plan, through the layers
 //!

@@ -1,6 +1,7 @@
-//! Runs the real `host-sim` binary: `track --plot DIR` draws joint angles, end-effector error
-//! and base attitude over time (issue 6) as a valid PNG and an SVG with the expected
-//! elements, deterministically; `--format` picks the files and needs `--plot`.
+//! Runs the real `host-sim` binary: `track --plot DIR` draws joint angles, end-effector error,
+//! base attitude and link clearance over time (issues 6, 13, 14; the other objective's run
+//! dashed for comparison) as a valid PNG and an SVG with the expected elements,
+//! deterministically; `--format` picks the files and needs `--plot`.
 
 mod common;
 
@@ -82,7 +83,7 @@ fn track_plot_writes_a_png_and_an_svg_with_every_curve_axis_and_legend() {
     assert_eq!(&png[12..16], b"IHDR");
     let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
     let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
-    assert_eq!((w, h), (1100, 1150));
+    assert_eq!((w, h), (1100, 1520));
     assert_eq!(&png[png.len() - 8..png.len() - 4], b"IEND");
     assert!(
         (10_000..200_000).contains(&png.len()),
@@ -94,7 +95,7 @@ fn track_plot_writes_a_png_and_an_svg_with_every_curve_axis_and_legend() {
     // the plot and once in its legend), thinned but long; the limit drawn dashed.
     let svg = std::fs::read_to_string(&files[0]).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-    assert!(svg.contains("width=\"1100\"") && svg.contains("height=\"1150\""));
+    assert!(svg.contains("width=\"1100\"") && svg.contains("height=\"1520\""));
     let samples = v["samples"].as_u64().unwrap() as usize;
     for (j, c) in JOINTS.iter().enumerate() {
         let stroke = format!("stroke=\"{c}\"");
@@ -133,15 +134,21 @@ fn track_plot_writes_a_png_and_an_svg_with_every_curve_axis_and_legend() {
         "position error (m, log)",
         "base attitude (deg)",
         "hold",
+        "clearance (mm)",
+        "this run",
+        "length law",
+        "required",
     ] {
         assert!(has(s), "text {s:?}: {t:?}");
     }
-    assert_eq!(t.iter().filter(|x| *x == "time (s)").count(), 3);
+    assert_eq!(t.iter().filter(|x| *x == "time (s)").count(), 4);
     for s in [
         "limit +120° (q2, q4, q6)",
         "end-effector position error (max ",
         "base attitude drift from the initial attitude (max ",
-        "paper: tracking the improved path (seed 1)",
+        "paper: tracking the improved path (seed 1) with the arm law",
+        "smallest link-to-obstacle clearance (min ",
+        "length law (max ",
         "1e-7",
     ] {
         assert!(contains(s), "text containing {s:?}: {t:?}");

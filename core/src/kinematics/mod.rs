@@ -11,6 +11,11 @@
 //! - Every vector and matrix this module returns is expressed in the inertial frame. Twists are
 //!   ordered `[linear; angular]`; `v_b` is the velocity of the base centre of mass.
 //!
+//! # Collision shapes
+//! [`shapes`] holds each body's collision shape (a box for the base, a capsule per link, in
+//! the link frames), validated apart from the mass model; the tracker's clearance checks
+//! place them with [`ArmShapes::place`].
+//!
 //! # Momentum point
 //! Hb and Hbm give `[P; L_b] = Hb·[v_b; ω_b] + Hbm·q̇`, where `L_b` is the angular momentum
 //! **about the base centre of mass**. With that point, Hb is the locked-system inertia seen

@@ -95,12 +95,14 @@ impl Preset {
 
 choice! {
     /// What a plan optimises (SPEC §7 `--objective`). Only [`Objective::Length`] is planned
-    /// today; the name is defined here so that every tool spells it the same way.
+    /// today; `host-sim track` follows a path with the arm law for [`Objective::Arm`]
+    /// (`tracking::arm_law`). The name is defined here so that every tool spells it the same
+    /// way.
     pub enum Objective {
         /// The paper's problem and what every planner of this crate does.
         Length = (0, "length", "The shortest valid path"),
         /// Every link of the free-floating arm clear of every obstacle, least base attitude
-        /// disturbance. Not implemented yet.
+        /// disturbance. Tracked (the arm law), not yet planned.
         Arm = (1, "arm", "Plan for the arm: links clear, least base disturbance"),
     }
 }

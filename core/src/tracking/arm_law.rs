@@ -174,13 +174,26 @@ impl<T: RealField + Copy> Objective<T> {
     }
 }
 
-/// Joint rates for one period (module docs).
+/// The damper rows of `scene` at `ks` for `law` (every pair within the influence zone of the
+/// floor), and the nearest pair: [`arm_rates`] needs the first, the tracker's clearance check
+/// the second.
+pub fn dampers<T: RealField + Copy>(
+    scene: &ArmScene<'_, T>,
+    law: &ArmLawConfig<T>,
+    ks: &KinematicState<T>,
+) -> (Dampers<T>, Option<Nearest<T>>) {
+    let floor = scene.required() + law.margin;
+    Dampers::collect(scene, ks, floor + law.influence)
+}
+
+/// Joint rates for one period (module docs); `dampers` from [`dampers`] at the same state.
 pub fn arm_rates<T: RealField + Copy>(
     model: &Model<T>,
     cfg: &TrackerConfig<T>,
     damping: &DampingRule<T>,
     law: &ArmLawConfig<T>,
     scene: &ArmScene<'_, T>,
+    dampers: &Dampers<T>,
     input: &ArmInput<'_, T>,
 ) -> Result<ArmRates<T>, TrackError> {
     let ks = input.ks;
@@ -208,13 +221,12 @@ pub fn arm_rates<T: RealField + Copy>(
         mu: law.rate_weight,
     };
     let floor = scene.required() + law.margin;
-    let dampers = Dampers::collect(scene, ks, floor + law.influence);
     let src = RowSource {
         model,
         cfg,
         law,
         floor,
-        dampers: &dampers,
+        dampers,
         n: &n,
         q: input.q,
     };

@@ -12,7 +12,7 @@ use nalgebra::{RealField, SMatrix};
 
 use super::TrackerConfig;
 use super::arm_law::ArmLawConfig;
-use super::clearance::{ArmScene, Proximity, gap_rate_row};
+use super::clearance::{ArmScene, Nearest, Proximity, gap_rate_row};
 use super::ldp::{MAX_ROWS, Rows, Var};
 use super::nullspace::{NULL_DIM, NullBasis};
 use crate::kinematics::{JOINTS, JointVector, KinematicState, Model, el};
@@ -28,21 +28,34 @@ pub struct Dampers<T: nalgebra::Scalar> {
 }
 
 impl<T: RealField + Copy> Dampers<T> {
-    /// Every pair of `scene` at `ks` closer than `reach` (m), closest first.
-    pub fn collect(scene: &ArmScene<'_, T>, ks: &KinematicState<T>, reach: T) -> Self {
+    /// Every pair of `scene` at `ks` closer than `reach` (m), closest first, and the nearest
+    /// pair of all (one distance computation per pair serves both).
+    pub fn collect(
+        scene: &ArmScene<'_, T>,
+        ks: &KinematicState<T>,
+        reach: T,
+    ) -> (Self, Option<Nearest<T>>) {
         let mut d = Self {
             rows: [(T::zero(), SMatrix::zeros()); MAX_DAMPERS],
             len: 0,
         };
+        let mut nearest: Option<Nearest<T>> = None;
         let placed = scene.shapes().place(&ks.fk);
         scene.proximities(&placed, |p: Proximity<T>| {
+            if nearest.is_none_or(|n| p.clearance < n.clearance) {
+                nearest = Some(Nearest {
+                    clearance: p.clearance,
+                    body: p.body,
+                    obstacle: p.obstacle,
+                });
+            }
             if p.clearance < reach {
                 if let Some(row) = gap_rate_row(ks, &p) {
                     d.insert(p.clearance, row);
                 }
             }
         });
-        d
+        (d, nearest)
     }
 
     /// Number of rows.

@@ -1,7 +1,10 @@
-//! Tracking a planned Cartesian path with the free-floating arm (issue 5, SPEC §6).
+//! Tracking a planned Cartesian path with the free-floating arm (issues 5, 13, 14; SPEC §6).
 //!
 //! The planner works on the end-effector only; this module turns its waypoints into joint
-//! motion while the base floats, and measures how well the arm follows.
+//! motion while the base floats, and measures how well the arm follows. Two laws use the
+//! redundancy: the **length law** (the paper's problem: the point only, a posture pull in
+//! the null space) and the **arm law** (the same position task first, then every link clear
+//! of every obstacle and the base as still as possible).
 //!
 //! # Method (one algorithm per file)
 //! - [`workspace`]: a scene is scaled and placed in the inertial frame ([`Placement`]), and
@@ -17,6 +20,15 @@
 //! - [`integrate`]: joints held at the commanded rate over a control period, the reacting
 //!   base integrated with Runge–Kutta–Munthe-Kaas (order 4) sub-steps, attitude by the
 //!   quaternion exponential map, base twist `−Hb⁻¹·Hbm·q̇` at every stage (zero momentum).
+//! - [`clearance`]: every body's shape against every obstacle ([`ArmScene`]), and the rate
+//!   at which each gap closes.
+//! - [`nullspace`], [`ldp`], [`arm_rows`], [`arm_law`]: the arm law: an orthonormal basis of
+//!   the position task's null space, an exact small inequality-constrained least squares
+//!   (least distance by NNLS), its rows (clearance dampers, joint bounds), and the law.
+//! - [`swivel`], [`posture`]: the arm law's start posture, chosen among the elbow swivel by
+//!   running the law over the whole path ahead.
+//! - [`settle`]: building blocks for a planner that knows the arm: the state the law
+//!   settles into at a point, and the disturbance map (base rotation per small move).
 //! - [`tracker`]: the closed loop, one control period per call to [`Tracker::step`]. The host
 //!   drives it segment by segment and records the returned [`Sample`]s.
 //!
@@ -35,6 +47,7 @@ pub mod limits;
 pub mod nullspace;
 pub mod posture;
 pub mod profile;
+pub mod settle;
 pub mod swivel;
 pub mod tracker;
 pub mod workspace;
@@ -53,6 +66,7 @@ pub use integrate::{advance, exp_map};
 pub use limits::{LimitMargin, guard_angles, limit_margin, scale_rates, secondary_rates};
 pub use posture::{StartChoice, StartConfig, choose_start, look_ahead};
 pub use profile::Segment;
+pub use settle::{Settled, compose, disturbance_map, settle};
 pub use swivel::{SwivelFrame, swivel_configuration};
 pub use tracker::{Sample, Tracker, TrackerConfig};
 pub use workspace::{Placement, ReachReport, check_reach, reach_bound, shoulder};

@@ -27,7 +27,9 @@
 
 use nalgebra::{RealField, UnitQuaternion, Vector3};
 
-use super::arm_law::{ArmInput, ArmLawConfig, Relaxed, arm_rates, nearest_at, rotation_vector};
+use super::arm_law::{
+    ArmInput, ArmLawConfig, Relaxed, arm_rates, dampers, nearest_at, rotation_vector,
+};
 use super::clearance::{ArmScene, Nearest};
 use super::limits::{guard_angles, limit_margin, scale_rates, secondary_rates};
 use super::{Segment, TrackError, advance, position_dls, position_rows, to_f32, to_f64};
@@ -249,6 +251,13 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
         Ok(self)
     }
 
+    /// Measures the base rotation (and pulls it back, under the arm law) from `attitude`
+    /// instead of the start attitude: a tracker that continues a run started elsewhere.
+    pub fn with_attitude_reference(mut self, attitude: UnitQuaternion<T>) -> Self {
+        self.attitude0 = attitude;
+        self
+    }
+
     /// The settings.
     pub fn config(&self) -> &TrackerConfig<T> {
         &self.config
@@ -259,7 +268,14 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
         let Some(scene) = &self.scene else {
             return Ok(None);
         };
-        let nearest = nearest_at(scene, ks);
+        self.refuse_close(nearest_at(scene, ks))
+    }
+
+    /// `nearest`, or [`TrackError::Collision`] under the arm law when it is too close.
+    fn refuse_close(&self, nearest: Option<Nearest<T>>) -> Result<Option<Nearest<T>>, TrackError> {
+        let Some(scene) = &self.scene else {
+            return Ok(nearest);
+        };
         if let (Some(n), Some(_)) = (&nearest, &self.law) {
             if n.clearance < scene.required() || !n.clearance.is_finite() {
                 return Err(TrackError::Collision {
@@ -349,10 +365,12 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
             });
         }
         let xdot = (r1 - r0) / cfg.dt + e * cfg.gain;
-        let nearest = self.check_clear(&ks)?;
         let attitude = rotation_vector(&self.base.orientation, &self.attitude0);
+        let nearest;
         let s = match (&self.law, &self.scene) {
             (Some(law), Some(scene)) => {
+                let (rows, near) = dampers(scene, law, &ks);
+                nearest = self.refuse_close(near)?;
                 let feedforward = (r1 - r0) / cfg.dt;
                 let feedback = e * cfg.gain;
                 let input = ArmInput {
@@ -363,9 +381,10 @@ impl<'m, T: RealField + Copy> Tracker<'m, T> {
                     feedforward: &feedforward,
                     feedback: &feedback,
                 };
-                arm_rates(model, &cfg, &self.damping, law, scene, &input)?
+                arm_rates(model, &cfg, &self.damping, law, scene, &rows, &input)?
             }
             _ => {
+                nearest = self.check_clear(&ks)?;
                 let z = secondary_rates(
                     limits,
                     &cfg.rate_limits,

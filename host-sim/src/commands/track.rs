@@ -30,7 +30,7 @@ use crate::error::CliError;
 use crate::model_file::load_model;
 use crate::output::{Mode, Report, points_json};
 use crate::planner::{Prepared, Request, config_for};
-use crate::plot::track::TrackFigure;
+use crate::plot::track::{Comparison, TrackFigure};
 use crate::scene_file::{SceneFile, Workspace};
 use spacearm_core::params::{Algorithm, Heuristic, KernelKind, Objective};
 
@@ -561,13 +561,30 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
     let plots = match &a.plot {
         Some(dir) => {
             let title = format!(
-                "{}: tracking the {} path (seed {seed}), {} samples at {} s",
+                "{}: tracking the {} path (seed {seed}) with the {} law, {} samples at {} s",
                 file.name,
                 a.algorithm.name(),
+                objective.name(),
                 r.samples.len(),
                 config.dt
             );
             let hold_start = (a.hold > 0.0).then_some(r.summary.duration_s - a.hold);
+            // The same path with the other objective, for the attitude and clearance panels.
+            let other_objective = match objective {
+                Objective::Arm => Objective::Length,
+                Objective::Length => Objective::Arm,
+            };
+            let other_setup = TrackSetup {
+                law: (other_objective == Objective::Arm).then(ArmLawConfig::<f64>::reference),
+                ..setup
+            };
+            // A run the other objective refuses is simply not drawn.
+            let other = track(&other_setup, file, &workspace, &plan.world).ok();
+            let label = format!("{} law", other_objective.name());
+            let comparison = other.as_ref().map(|o| Comparison {
+                label: &label,
+                samples: &o.samples,
+            });
             write_plots(
                 dir,
                 &file_stem(&file.name),
@@ -576,6 +593,7 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
                 &model.model,
                 title,
                 hold_start,
+                comparison,
             )?
         }
         None => Vec::new(),
@@ -778,8 +796,9 @@ pub fn run(a: &TrackArgs) -> Result<Report, CliError> {
     Ok(Report { json, text })
 }
 
-/// Draws the run into `dir` (which exists) as `STEM-track.{svg,png}` (as `format` asks);
-/// returns the files written.
+/// Draws the run (and the comparison run `other`, if any) into `dir` (which exists) as
+/// `STEM-track.{svg,png}` (as `format` asks); returns the files written.
+#[allow(clippy::too_many_arguments)]
 fn write_plots(
     dir: &std::path::Path,
     stem: &str,
@@ -788,10 +807,18 @@ fn write_plots(
     model: &Model<f64>,
     title: String,
     hold_start: Option<f64>,
+    other: Option<Comparison<'_>>,
 ) -> Result<Vec<String>, CliError> {
     let what = "tracking figure";
-    let fig = TrackFigure::of(title, &r.samples, &model.params().limits, hold_start)
-        .ok_or_else(|| CliError::internal("the run has no samples to plot"))?;
+    let fig = TrackFigure::compared(
+        title,
+        &r.samples,
+        &model.params().limits,
+        hold_start,
+        other,
+        Some(r.required_clearance_m),
+    )
+    .ok_or_else(|| CliError::internal("the run has no samples to plot"))?;
     let mut images: Vec<(String, Vec<u8>)> = Vec::new();
     if format != ImageFormat::Png {
         images.push((

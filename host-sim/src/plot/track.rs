@@ -1,7 +1,10 @@
-//! The tracking figure (issue 6): three stacked panels over time — the joint angles q1..q7
-//! with the joint limits near them as dashed lines, the end-effector position error on a log
-//! scale, and the base attitude drift: the angle of `R0ᵀ·R(t)` (`R0` the first sample's base
-//! attitude) and the components of its rotation vector, in the initial base frame.
+//! The tracking figure (issues 6, 13, 14): stacked panels over time — the joint angles
+//! q1..q7 with the joint limits near them as dashed lines, the end-effector position error on
+//! a log scale, the base attitude drift (the angle of `R0ᵀ·R(t)`, `R0` the first sample's base
+//! attitude, and the components of its rotation vector, in the initial base frame), and, when
+//! the run measured it, the smallest link clearance with the required one. A second run of
+//! the same path with the other objective may be drawn dashed in the last two panels for
+//! comparison (its own time axis: the arm law may take longer).
 //!
 //! Curves are thinned before drawing, deterministically: the samples are cut into at most
 //! [`BUCKETS`] runs of equal length and each run keeps its smallest and largest value in
@@ -32,6 +35,12 @@ pub const LIMIT: RGBColor = RGBColor(127, 127, 127);
 pub const ERROR: RGBColor = RGBColor(23, 190, 207);
 /// Colour of the base attitude drift angle.
 pub const ATTITUDE: RGBColor = RGBColor(30, 30, 30);
+/// Colour of the comparison run (the other objective), drawn dashed.
+pub const OTHER: RGBColor = RGBColor(150, 150, 150);
+/// Colour of the link-clearance curve.
+pub const CLEARANCE: RGBColor = RGBColor(152, 78, 163);
+/// Colour of the required clearance line.
+pub const REQUIRED: RGBColor = RGBColor(228, 26, 28);
 /// Colours of the attitude's rotation-vector components x, y, z.
 pub const AXES: [RGBColor; 3] = [
     RGBColor(228, 26, 28),
@@ -45,7 +54,9 @@ const ERROR_FLOOR: f64 = 1e-15;
 const LIMIT_NEAR_DEG: f64 = 45.0;
 
 const WIDTH: u32 = 1100;
+/// Height with three panels; a clearance panel adds [`PANEL`].
 const HEIGHT: u32 = 1150;
+const PANEL: u32 = 370;
 const TITLE: u32 = 40;
 const LEGEND: u32 = 200;
 
@@ -92,6 +103,47 @@ pub struct TrackFigure {
     pub max_drift_deg: f64,
     /// Start of the hold at the goal (s), marked in every panel.
     pub hold_start: Option<f64>,
+    /// The comparison run's drift angle (deg), drawn dashed, and its largest value.
+    pub other_attitude: Option<(Line, f64)>,
+    /// Smallest link clearance per sample (mm), the comparison run's, the required (mm).
+    pub clearance: Option<(Line, Option<Line>, f64)>,
+}
+
+/// A second run of the same path, drawn for comparison.
+#[derive(Clone, Copy, Debug)]
+pub struct Comparison<'a> {
+    /// What it is (for the legends), e.g. "length law".
+    pub label: &'a str,
+    /// Its samples.
+    pub samples: &'a [Sample<f64>],
+}
+
+fn drift_angles(samples: &[Sample<f64>]) -> Vec<(nalgebra::Vector3<f64>, f64)> {
+    let Some(first) = samples.first() else {
+        return Vec::new();
+    };
+    samples
+        .iter()
+        .map(|s| {
+            let r = (first.base.orientation.inverse() * s.base.orientation).scaled_axis();
+            (r, r.norm().to_degrees())
+        })
+        .collect()
+}
+
+/// The smallest link clearance of every sample (mm), `None` without a measured scene.
+fn clearance_line(label: &str, color: RGBColor, samples: &[Sample<f64>]) -> Option<Line> {
+    let time: Vec<f64> = samples.iter().map(|s| s.time).collect();
+    let v: Option<Vec<f64>> = samples
+        .iter()
+        .map(|s| s.nearest.map(|n| n.clearance * 1e3))
+        .collect();
+    Some(Line {
+        label: label.to_string(),
+        color,
+        width: 2,
+        points: thin(&time, &v?),
+    })
 }
 
 /// `values` thinned to at most [`BUCKETS`] runs, keeping each run's extremes in time order.
@@ -131,6 +183,19 @@ impl TrackFigure {
         limits: &[JointLimit<f64>; 7],
         hold_start: Option<f64>,
     ) -> Option<TrackFigure> {
+        Self::compared(title, samples, limits, hold_start, None, None)
+    }
+
+    /// [`TrackFigure::of`] with a comparison run (`other`) in the attitude and clearance
+    /// panels, and the required clearance `required` (m) when the runs measured clearance.
+    pub fn compared(
+        title: String,
+        samples: &[Sample<f64>],
+        limits: &[JointLimit<f64>; 7],
+        hold_start: Option<f64>,
+        other: Option<Comparison<'_>>,
+        required: Option<f64>,
+    ) -> Option<TrackFigure> {
         let (first, last) = (samples.first()?, samples.last()?);
         let time: Vec<f64> = samples.iter().map(|s| s.time).collect();
         let joints: Vec<Line> = (0..7)
@@ -168,11 +233,9 @@ impl TrackFigure {
         near.sort_by(|a, b| b.value_deg.total_cmp(&a.value_deg));
         let err: Vec<f64> = samples.iter().map(|s| s.error.max(ERROR_FLOOR)).collect();
         let max_err = samples.iter().map(|s| s.error).fold(0.0, f64::max);
-        let rel: Vec<nalgebra::Vector3<f64>> = samples
-            .iter()
-            .map(|s| (first.base.orientation.inverse() * s.base.orientation).scaled_axis())
-            .collect();
-        let angle: Vec<f64> = rel.iter().map(|r| r.norm().to_degrees()).collect();
+        let drift = drift_angles(samples);
+        let rel: Vec<nalgebra::Vector3<f64>> = drift.iter().map(|d| d.0).collect();
+        let angle: Vec<f64> = drift.iter().map(|d| d.1).collect();
         let max_angle = angle.iter().copied().fold(0.0, f64::max);
         let mut attitude = vec![Line {
             label: "drift angle".to_string(),
@@ -204,6 +267,23 @@ impl TrackFigure {
             attitude,
             max_drift_deg: max_angle,
             hold_start,
+            other_attitude: other.map(|o| {
+                let t: Vec<f64> = o.samples.iter().map(|s| s.time).collect();
+                let a: Vec<f64> = drift_angles(o.samples).iter().map(|d| d.1).collect();
+                let max = a.iter().copied().fold(0.0, f64::max);
+                let line = Line {
+                    label: o.label.to_string(),
+                    color: OTHER,
+                    width: 2,
+                    points: thin(&t, &a),
+                };
+                (line, max)
+            }),
+            clearance: required.and_then(|r| {
+                let main = clearance_line("this run", CLEARANCE, samples)?;
+                let o = other.and_then(|o| clearance_line(o.label, OTHER, o.samples));
+                Some((main, o, r * 1e3))
+            }),
         })
     }
 }
@@ -384,6 +464,7 @@ impl TrackFigure {
         let (lo, hi) = self
             .attitude
             .iter()
+            .chain(self.other_attitude.iter().map(|o| &o.0))
             .flat_map(|l| l.points.iter().map(|p| p.1))
             .chain([0.0])
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
@@ -413,6 +494,16 @@ impl TrackFigure {
             .draw()
             .map_err(err)?;
         self.hold_marker(&mut chart, y.start, y.end)?;
+        if let Some((l, _)) = &self.other_attitude {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    l.points.iter().copied(),
+                    8,
+                    5,
+                    l.color.stroke_width(l.width),
+                ))
+                .map_err(err)?;
+        }
         // Components first, the angle on top.
         for l in self.attitude.iter().rev() {
             chart
@@ -422,11 +513,94 @@ impl TrackFigure {
                 ))
                 .map_err(err)?;
         }
-        let entries: Vec<Entry> = self
+        let mut entries: Vec<Entry> = self
             .attitude
             .iter()
             .map(|l| (l.label.clone(), l.color, l.width, false))
             .collect();
+        if let Some((l, max)) = &self.other_attitude {
+            entries.push((
+                format!("{} (max {max:.1}°)", l.label),
+                l.color,
+                l.width,
+                true,
+            ));
+        }
+        legend(&key, &entries)
+    }
+
+    fn clearance_panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> Result<(), String> {
+        let Some((main, other, required)) = &self.clearance else {
+            return Ok(());
+        };
+        let (chart_area, key) = area.split_horizontally(WIDTH - LEGEND);
+        let (lo, hi) = main
+            .points
+            .iter()
+            .chain(other.iter().flat_map(|o| o.points.iter()))
+            .map(|p| p.1)
+            .chain([*required, 0.0])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
+                (lo.min(y), hi.max(y))
+            });
+        let min = main
+            .points
+            .iter()
+            .map(|p| p.1)
+            .fold(f64::INFINITY, f64::min);
+        let x = time_range(self.time);
+        let y = padded(lo, hi, 0.05);
+        let mut chart = ChartBuilder::on(&chart_area)
+            .caption(
+                format!("smallest link-to-obstacle clearance (min {min:.1} mm, required {required:.1} mm)"),
+                (FONT, 17),
+            )
+            .margin(8)
+            .margin_right(16)
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x.clone(), y.clone())
+            .map_err(err)?;
+        house_mesh(&mut chart.configure_mesh(), 13)
+            .x_desc("time (s)")
+            .y_desc("clearance (mm)")
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .draw()
+            .map_err(err)?;
+        self.hold_marker(&mut chart, y.start, y.end)?;
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(x.start, *required), (x.end, *required)],
+                8,
+                6,
+                REQUIRED.stroke_width(1),
+            ))
+            .map_err(err)?;
+        if let Some(o) = other {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    o.points.iter().copied(),
+                    8,
+                    5,
+                    o.color.stroke_width(o.width),
+                ))
+                .map_err(err)?;
+        }
+        chart
+            .draw_series(LineSeries::new(
+                main.points.iter().copied(),
+                main.color.stroke_width(main.width),
+            ))
+            .map_err(err)?;
+        let mut entries: Vec<Entry> = vec![(main.label.clone(), main.color, main.width, false)];
+        if let Some(o) = other {
+            entries.push((o.label.clone(), o.color, o.width, true));
+        }
+        entries.push(("required".to_string(), REQUIRED, 1, true));
         legend(&key, &entries)
     }
 
@@ -469,16 +643,22 @@ impl TrackFigure {
 
 impl Figure for TrackFigure {
     fn size(&self) -> (u32, u32) {
-        (WIDTH, HEIGHT)
+        let extra = if self.clearance.is_some() { PANEL } else { 0 };
+        (WIDTH, HEIGHT + extra)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let (title, body) = root.split_vertically(TITLE);
         title.titled(&self.title, (FONT, 20)).map_err(err)?;
-        let panels = body.split_evenly((3, 1));
+        let n = if self.clearance.is_some() { 4 } else { 3 };
+        let panels = body.split_evenly((n, 1));
         self.joints_panel(&panels[0])?;
         self.error_panel(&panels[1])?;
-        self.attitude_panel(&panels[2])
+        self.attitude_panel(&panels[2])?;
+        match panels.get(3) {
+            Some(p) => self.clearance_panel(p),
+            None => Ok(()),
+        }
     }
 }
 

@@ -19,13 +19,17 @@ pub mod firmware;
 use nalgebra::Vector3;
 use spacearm_core::colony::{ColonyConfig, ColonyError};
 use spacearm_core::grid::Heuristic;
+use spacearm_core::kinematics::{ArmShapes, BaseBox, JOINTS, LinkCapsule};
 use spacearm_core::kinematics::{
     BasePose, DampingRule, JointVector, KinematicState, Model, ModelParams, Vector6,
     damped_least_squares,
 };
 use spacearm_core::reference::{SmallColony, SmallFloatColony, SmallGrid, SmallOptimum, SmallPath};
 use spacearm_core::scene::{Scene, SceneParams};
-use spacearm_core::tracking::{InitialConfig, Tracker, TrackerConfig, solve_initial};
+use spacearm_core::tracking::{
+    ArmLawConfig, ArmScene, InitialConfig, Obstacle, StartConfig, Tracker, TrackerConfig,
+    choose_start, disturbance_map, settle, solve_initial,
+};
 
 /// Most obstacles the workload passes to the scene (the firmware's link limit is 6).
 pub const OBSTACLES: usize = 6;
@@ -227,6 +231,10 @@ pub struct KinematicsInput {
     pub line: Vector3<f64>,
     /// Control periods to track.
     pub periods: u32,
+    /// Collision shapes of the arm (base box, link capsules).
+    pub shapes: (BaseBox<f64>, [LinkCapsule<f64>; JOINTS]),
+    /// One obstacle's vertices (inertial), near the tracked line.
+    pub obstacle: [[f64; 3]; 8],
 }
 
 fn fold(s: &KinematicState<f64>) -> f64 {
@@ -254,6 +262,7 @@ pub fn kinematics(input: &KinematicsInput) -> f64 {
         Err(_) => acc -= 4.0,
     }
     acc += tracking(&model, input);
+    acc += arm(&model, input);
     if let Ok(m32) = model.cast::<f32>() {
         let base = BasePose::<f32> {
             position: input.base.position.cast(),
@@ -290,4 +299,103 @@ fn tracking(model: &Model<f64>, input: &KinematicsInput) -> f64 {
         }
     }
     acc + tracker.time() + tracker.q().sum()
+}
+
+/// The arm law (clearance dampers, the constrained least squares, time scaling), the start
+/// posture's swivel look-ahead, `settle` and the disturbance map, in `f64` and `f32`.
+pub fn arm(model: &Model<f64>, input: &KinematicsInput) -> f64 {
+    let Ok(shapes) = ArmShapes::new_checked(input.shapes.0, input.shapes.1) else {
+        return -20.0;
+    };
+    let mut acc = arm_in(model, &shapes, input);
+    if let (Ok(m32), Ok(s32)) = (model.cast::<f32>(), shapes.cast::<f32>()) {
+        acc += arm_in(&m32, &s32, input);
+    }
+    acc
+}
+
+fn arm_in<T: nalgebra::RealField + Copy>(
+    model: &Model<T>,
+    shapes: &ArmShapes<T>,
+    input: &KinematicsInput,
+) -> f64 {
+    let cv = |x: f64| -> T { nalgebra::convert(x) };
+    let back = |x: T| nalgebra::try_convert::<T, f64>(x).unwrap_or(-1.0);
+    let mut verts = [Vector3::<T>::zeros(); 8];
+    for (d, v) in verts.iter_mut().zip(input.obstacle.iter()) {
+        *d = Vector3::new(cv(v[0]), cv(v[1]), cv(v[2]));
+    }
+    let Some(obstacle) = Obstacle::new_checked(&verts) else {
+        return -21.0;
+    };
+    let obstacles = [obstacle];
+    let Ok(scene) = ArmScene::new_checked(shapes, &obstacles, cv(0.015)) else {
+        return -22.0;
+    };
+    let base = BasePose::<T> {
+        position: input.base.position.map(cv),
+        orientation: input.base.orientation.cast(),
+    };
+    let q = input.q.map(cv);
+    let law = ArmLawConfig::<T>::reference();
+    let cfg = TrackerConfig::<T>::reference();
+    let Ok(state) = model.evaluate(&base, &q) else {
+        return -23.0;
+    };
+    let from = state.fk.end_effector.position;
+    let to = from + input.line.map(cv);
+    let mut acc = 0.0;
+    if let Ok(rule) = DampingRule::new(cfg.damping_w0, cfg.damping_lambda_max) {
+        if let Ok(d) = disturbance_map(model, &law, &rule, &base, &q) {
+            acc += back(d.sum());
+        }
+    }
+    let mut coarse = cfg;
+    coarse.dt = cv(0.1);
+    coarse.gain = cv(10.0);
+    if let Ok(s) = settle(
+        model,
+        &coarse,
+        &law,
+        &scene,
+        &q,
+        &base,
+        &base.orientation,
+        &to,
+        cv(0.2),
+    ) {
+        acc += back(s.residual) + f64::from(s.periods);
+    }
+    let path = [from, to];
+    let mut start = StartConfig::<T>::reference();
+    start.swivel_steps = 3;
+    if let Ok(c) = choose_start(
+        model,
+        &coarse,
+        &law,
+        &scene,
+        &base,
+        &q,
+        &path,
+        cv(0.2),
+        &start,
+    ) {
+        acc += back(c.predicted_drift) + f64::from(c.candidates.0);
+    }
+    let Ok(t) = Tracker::new(model, cfg, q, base) else {
+        return acc - 24.0;
+    };
+    let Ok(mut t) = t.with_scene(scene, Some(law)) else {
+        return acc - 25.0;
+    };
+    if t.line_to(from, to).is_err() {
+        return acc - 26.0;
+    }
+    for _ in 0..input.periods {
+        match t.step() {
+            Ok(s) => acc += back(s.error) + back(s.time_scale),
+            Err(_) => return acc - 27.0,
+        }
+    }
+    acc
 }

@@ -22,8 +22,8 @@ use panic_check::firmware::{self, FirmwareState, STREAM};
 use panic_check::{KinematicsInput, OBSTACLES, PlannerInput, PlannerState, VERTICES};
 use spacearm_core::colony::{ColonyConfig, Preset};
 use spacearm_core::kinematics::{
-    BaseInertia, BasePose, JOINTS, JointLimit, JointVector, LinkInertia, ModelParams, Mount,
-    StandardDhRow, Vector6, modified_from_standard,
+    BaseBox, BaseInertia, BasePose, JOINTS, JointLimit, JointVector, LinkCapsule, LinkInertia,
+    ModelParams, Mount, StandardDhRow, Vector6, modified_from_standard,
 };
 use spacearm_core::reference::{PAPER_OBSTACLES, PAPER_PARAMS};
 use spacearm_core::tracking::{InitialConfig, TrackerConfig};
@@ -112,6 +112,27 @@ fn arm_input() -> Option<KinematicsInput> {
         initial: InitialConfig::reference(),
         line: Vector3::new(0.05, -0.02, 0.03),
         periods: 20,
+        shapes: (
+            BaseBox {
+                center: Vector3::zeros(),
+                half_extents: Vector3::new(1.1, 0.75, 0.425),
+            },
+            [LinkCapsule {
+                from: Vector3::zeros(),
+                to: Vector3::new(0.0, 0.0, -0.1),
+                radius: 0.03,
+            }; JOINTS],
+        ),
+        obstacle: {
+            // A 0.2 m cube about 0.3 m beside the tracked line's start.
+            let c = [2.0, 0.3, 1.5];
+            let mut v = [[0.0; 3]; 8];
+            for (i, p) in v.iter_mut().enumerate() {
+                let s = |bit: usize| if i & bit == 0 { -0.1 } else { 0.1 };
+                *p = [c[0] + s(1), c[1] + s(2), c[2] + s(4)];
+            }
+            v
+        },
     })
 }
 
@@ -208,6 +229,11 @@ fn main() {
     );
     let kin = arm_input().map(|k| panic_check::kinematics(&k));
     println!("kinematics digest: {kin:?}");
+    let arm = arm_input().and_then(|k| {
+        let m = spacearm_core::kinematics::Model::new_checked(k.params).ok()?;
+        Some(panic_check::arm(&m, &k))
+    });
+    println!("arm-law digest: {arm:?}");
     let mut fw = Box::new(FirmwareState::new());
     let (_, fw_loop) = firmware_run(&mut fw);
     println!(
@@ -218,6 +244,7 @@ fn main() {
     println!("digest {:016x}", run(&mut state, &mut fw));
     if out.errors != 0
         || kin.is_none_or(|k| k < 0.0)
+        || arm.is_none_or(|a| a < 0.0)
         || fw_loop.frames_ok != 3
         || fw_loop.finished != 1
     {
