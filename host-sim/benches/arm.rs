@@ -34,7 +34,7 @@ fn setup() -> Setup<f64> {
     let ws = file.workspace.unwrap();
     let rot = Matrix3::from_fn(|i, j| ws.rotation[i][j]);
     let pl = Placement::new_checked(ws.scale, Vector3::from(ws.origin), rot).unwrap();
-    let obstacles = host_sim::arm::place_obstacles(&file, &pl);
+    let obstacles = host_sim::tracking::place_obstacles(&file, &pl);
     let start = pl.to_inertial(&Vector3::new(1.0, 4.0, 2.0));
     let to = pl.to_inertial(&Vector3::new(2.0, 5.0, 2.0));
     let home = host_sim::commands::track::home_pose();

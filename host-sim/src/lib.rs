@@ -8,7 +8,6 @@
 //! interface (SPEC §7).
 #![forbid(unsafe_code)]
 
-pub mod arm;
 pub mod choice;
 pub mod cli;
 pub mod commands;
@@ -20,3 +19,4 @@ pub mod plot;
 pub mod scene_file;
 pub mod stats;
 pub mod table;
+pub mod tracking;

@@ -28,6 +28,7 @@
 //! real disagreement from a boundary case.
 
 pub mod arm_ref;
+pub mod arm_run;
 pub mod clearance_ref;
 pub mod frames;
 pub mod fuzz;

@@ -3,12 +3,13 @@
 //! grid settings, placed in the arm's workspace like `scenes/paper.toml`.
 //!
 //! Deterministic: scene `i` of a set is a function of the set's seed and `i` alone. Two sets
-//! are used: [`TUNING_SEED`] (the one the arm law's settings were looked at on) and
-//! [`HELD_OUT_SEED`] (never used to choose anything; its figures are reported separately).
+//! are used: [`TUNING_SEED`] (reserved for tuning; so far the arm law's settings were chosen
+//! on `scenes/paper.toml` alone) and [`HELD_OUT_SEED`] (never to be used to choose anything;
+//! its figures are reported separately).
 
 use crate::kinematics_ref::Rng;
 
-/// The set the arm law's settings were chosen with.
+/// The set reserved for tuning (unused so far: docs/tracking.md).
 pub const TUNING_SEED: u64 = 0x7173_2024;
 /// The held-out set.
 pub const HELD_OUT_SEED: u64 = 0x4e1d_9001;

@@ -7,7 +7,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use spacearm_tests::arm_ref::{ArmFile, RunCheck, SceneRef, check_run, read_csv};
+use spacearm_tests::arm_ref::{ArmFile, SceneRef};
+use spacearm_tests::arm_run::{RunCheck, check_run, read_csv};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -22,7 +23,7 @@ pub fn track(scene: &Path, args: &[&str]) -> (serde_json::Value, String) {
         scene.file_stem().unwrap().to_string_lossy(),
         args.join("_")
     ));
-    let out = Command::new(spacearm_tests::arm_ref::host_sim())
+    let out = Command::new(spacearm_tests::arm_run::host_sim())
         .arg("track")
         .arg(scene)
         .args(args)

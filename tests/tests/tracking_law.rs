@@ -122,13 +122,13 @@ fn paper() -> (
     let ws = file.workspace.unwrap();
     let rot = nalgebra::Matrix3::from_fn(|i, j| ws.rotation[i][j]);
     let pl = Placement::new_checked(ws.scale, Vector3::from(ws.origin), rot).unwrap();
-    let obstacles = host_sim::arm::place_obstacles(&file, &pl);
+    let obstacles = host_sim::tracking::place_obstacles(&file, &pl);
     let prepared =
-        host_sim::planner::Prepared::new(file, host_sim::planner::HeuristicChoice::Ratio).unwrap();
+        host_sim::planner::Prepared::new(file, spacearm_core::params::Heuristic::Ratio).unwrap();
     let req = host_sim::planner::Request {
-        method: host_sim::planner::Method::Improved,
+        method: spacearm_core::params::Algorithm::Improved,
         config: prepared.file.improved,
-        kernel: host_sim::planner::KernelChoice::Fixed,
+        kernel: spacearm_core::params::KernelKind::Fixed,
         seed: 1,
     };
     let plan = host_sim::planner::run(&prepared, &req).unwrap();

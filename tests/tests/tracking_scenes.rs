@@ -12,7 +12,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use spacearm_tests::arm_ref::{ArmFile, SceneRef, check_run, host_sim, read_csv};
+use spacearm_tests::arm_ref::{ArmFile, SceneRef};
+use spacearm_tests::arm_run::{check_run, host_sim, read_csv};
 use spacearm_tests::scenes::{HELD_OUT_SEED, RandomScene, TUNING_SEED};
 
 /// Scenes per set: 10 (20 in all) unless `SPACEARM_SCENES_PER_SET` says otherwise (the
@@ -120,13 +121,14 @@ fn run_set(label: &str, seed: u64, arm: &ArmFile, dir: &Path) -> (usize, usize, 
                 );
             }
             None => {
-                // A clean refusal names what could not stay clear (or could not go on).
+                // A clean refusal names the link, the obstacle and the time.
                 let e = &armrun.error;
                 assert!(
-                    e.contains("cannot stay clear") || e.contains("cannot go on"),
+                    e.contains("cannot stay clear of obstacle") && e.contains(" at t = "),
                     "{}: unexpected refusal {e}",
                     sc.name
                 );
+                assert!(e.contains("link ") || e.contains("base "), "{e}");
                 refused += 1;
                 println!(
                     "| {} | {:.3} | {:.2} | {:.1} | refused: {} | | | |",

@@ -10,6 +10,7 @@ mod aabb;
 pub mod capsule;
 mod hull;
 mod polyhedron;
+mod simplex;
 
 pub use aabb::Aabb;
 pub use capsule::{Capsule, CapsuleDistance, ClosestPoints, hull_distance};

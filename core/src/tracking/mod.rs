@@ -29,8 +29,9 @@
 //!   running the law over the whole path ahead.
 //! - [`settle`]: building blocks for a planner that knows the arm: the state the law
 //!   settles into at a point, and the disturbance map (base rotation per small move).
-//! - [`tracker`]: the closed loop, one control period per call to [`Tracker::step`]. The host
-//!   drives it segment by segment and records the returned [`Sample`]s.
+//! - [`config`], [`tracker`]: the loop's settings, and the closed loop, one control period per
+//!   call to [`Tracker::step`]. The host drives it segment by segment and records the
+//!   returned [`Sample`]s.
 //!
 //! Everything is generic over `T: RealField + Copy` (the host runs `f64`), fixed-size, without
 //! heap or panics; every loop is bounded by the joint count, the sub-step count or an
@@ -39,6 +40,7 @@
 pub mod arm_law;
 pub mod arm_rows;
 pub mod clearance;
+pub mod config;
 pub mod dls;
 pub mod initial;
 pub mod integrate;
@@ -126,11 +128,18 @@ pub enum TrackError {
     },
     /// The arm law's constrained least squares failed even with every relaxation.
     Qp(ldp::QpError),
-    /// The arm law held the end-effector still for longer than [`tracker::STALL_TIME`]: it
-    /// cannot go on along the path.
+    /// The arm law held the end-effector still for longer than [`tracker::STALL_TIME`] (or a
+    /// look-ahead ran out of periods): the arm cannot go on along the path while keeping
+    /// clear. Names the nearest pair when it stopped.
     Stalled {
         /// Time since tracking started (s).
         time: f32,
+        /// The body nearest to an obstacle then.
+        body: Body,
+        /// That obstacle (1-based; 0 without obstacles).
+        obstacle: u8,
+        /// Their clearance (m; NaN without obstacles).
+        clearance: f32,
     },
 }
 
@@ -174,9 +183,16 @@ impl fmt::Display for TrackError {
                 required * 1e3
             ),
             Self::Qp(e) => write!(f, "arm law: {e}"),
-            Self::Stalled { time } => write!(
+            Self::Stalled {
+                time,
+                body,
+                obstacle,
+                clearance,
+            } => write!(
                 f,
-                "the arm cannot go on along the path while keeping clear (stopped at t = {time:.2} s)"
+                "{body} cannot stay clear of obstacle {obstacle} along the path: the arm \
+                 stopped at t = {time:.2} s, {:.1} mm from it",
+                clearance * 1e3
             ),
         }
     }
@@ -193,6 +209,21 @@ impl From<KinematicsError> for TrackError {
 impl From<DlsError> for TrackError {
     fn from(e: DlsError) -> Self {
         Self::Dls(e)
+    }
+}
+
+impl TrackError {
+    /// [`TrackError::Stalled`] at `time` with the nearest pair `nearest`.
+    pub(crate) fn stalled<T: nalgebra::RealField + Copy>(
+        time: T,
+        nearest: Option<Nearest<T>>,
+    ) -> Self {
+        Self::Stalled {
+            time: to_f32(time),
+            body: nearest.map_or(Body::Base, |n| n.body),
+            obstacle: nearest.map_or(0, |n| n.obstacle.saturating_add(1)),
+            clearance: nearest.map_or(f32::NAN, |n| to_f32(n.clearance)),
+        }
     }
 }
 

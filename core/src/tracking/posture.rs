@@ -100,9 +100,7 @@ pub fn look_ahead<T: RealField + Copy>(
             }
             used += 1;
             if used > cap {
-                return Err(TrackError::Stalled {
-                    time: super::to_f32(t.time()),
-                });
+                return Err(TrackError::stalled(t.time(), s.nearest));
             }
         }
         Ok(())

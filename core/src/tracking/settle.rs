@@ -96,9 +96,7 @@ pub fn settle<T: RealField + Copy>(
             min_clearance = keep_min(min_clearance, s.nearest);
             periods += 1;
             if periods > cap {
-                return Err(TrackError::Stalled {
-                    time: super::to_f32(t.time()),
-                });
+                return Err(TrackError::stalled(t.time(), s.nearest));
             }
         }
     }

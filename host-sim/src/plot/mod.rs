@@ -12,6 +12,7 @@
 pub mod convergence;
 pub mod scene;
 pub mod track;
+mod track_panels;
 
 use crate::error::CliError;
 use plotters::coord::Shift;
