@@ -23,3 +23,4 @@ pub mod plot;
 pub mod scene_file;
 pub mod stats;
 pub mod table;
+pub mod tracking;

@@ -14,7 +14,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use spacearm_core::colony::ColonyConfig;
 use spacearm_core::geometry::vec3;
-use spacearm_core::params::{Choice, MainAxis, Preset, SceneParams};
+use spacearm_core::params::{Choice, MainAxis, Objective, Preset, SceneParams};
 use spacearm_core::scene::{Scene, SceneError, SceneField};
 use spacearm_core::tracking::{Placement, TrackError};
 use std::ops::Range;
@@ -32,6 +32,15 @@ struct FileScene {
     aco: Option<Spanned<FileAco>>,
     #[serde(default)]
     workspace: Option<Spanned<FileWorkspace>>,
+    #[serde(default)]
+    objective: Option<Spanned<FileObjective>>,
+}
+
+/// The optional `[objective]` table (SPEC §7): the objective a command uses by default.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileObjective {
+    kind: Spanned<String>,
 }
 
 /// The optional `[workspace]` table: where the scene sits in the arm's inertial frame.
@@ -134,6 +143,8 @@ pub struct SceneFile {
     pub seed: u64,
     /// `[workspace]`, if the file has one.
     pub workspace: Option<Workspace>,
+    /// `[objective] kind`, if the file has one.
+    pub objective: Option<Objective>,
     /// Points errors found later (grid build, reachability) at the right line.
     locator: Locator,
 }
@@ -230,6 +241,19 @@ impl SceneFile {
                 ),
             }
         });
+        let objective = match file.objective.as_ref().map(|o| &o.get_ref().kind) {
+            None => None,
+            Some(k) => Some(Objective::from_name(k.get_ref()).ok_or_else(|| {
+                located(
+                    path,
+                    Some(line_of(&text, k.span().start)),
+                    &format!(
+                        "objective.kind: expected \"length\" or \"arm\", found {:?}",
+                        k.get_ref()
+                    ),
+                )
+            })?),
+        };
         let locator = Locator {
             path: path.to_path_buf(),
             text,
@@ -261,7 +285,18 @@ impl SceneFile {
             improved,
             seed,
             workspace,
+            objective,
             locator,
+        })
+    }
+
+    /// The objective of SPEC §7 when the command line names none: `[objective] kind`, else
+    /// `arm` when the scene is placed in the arm's workspace (`[workspace]`), else `length`.
+    pub fn default_objective(&self) -> Objective {
+        self.objective.unwrap_or(if self.workspace.is_some() {
+            Objective::Arm
+        } else {
+            Objective::Length
         })
     }
 

@@ -71,14 +71,16 @@ fn a_closed_stdout_pipe_is_exit_1_and_leaves_no_file() {
         &["model"],
     ] {
         let before = sb.tree();
-        let mut child = command(sb.dir(), args)
-            .stdout(Stdio::piped())
+        // The reader is gone before the command starts: every write to stdout is a broken
+        // pipe, however fast the command prints (a reader dropped after the spawn races with
+        // a command as quick as `model`).
+        let (reader, writer) = std::io::pipe().expect("pipe");
+        drop(reader);
+        let out = command(sb.dir(), args)
+            .stdout(Stdio::from(writer))
             .stderr(Stdio::piped())
-            .spawn()
-            .expect("spawn host-sim");
-        // The reader goes away before the command prints anything.
-        drop(child.stdout.take());
-        let out = child.wait_with_output().expect("wait");
+            .output()
+            .expect("run host-sim");
         assert_refused(&out, 1, &["cannot write to stdout", "Broken pipe"], &args);
         assert_eq!(sb.tree(), before, "{args:?} left files behind");
     }

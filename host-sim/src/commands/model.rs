@@ -36,6 +36,8 @@ pub struct ModelReport {
     pub tool: [f64; 3],
     /// Joint limits (rad), joint 1 first.
     pub joint_limits: Vec<LimitJson>,
+    /// Collision shapes: the base box and one capsule per link.
+    pub collision: CollisionJson,
     /// The model, for the text.
     #[serde(skip)]
     pub loaded: LoadedModel,
@@ -133,6 +135,7 @@ impl ModelReport {
                     upper: l.upper,
                 })
                 .collect(),
+            collision: CollisionJson::of(m),
             loaded: m.clone(),
         }
     }
@@ -141,6 +144,76 @@ impl ModelReport {
 impl Report for ModelReport {
     fn text(&self) -> String {
         model_text(&self.loaded)
+    }
+}
+
+/// The collision shapes: the base box (base frame) and one capsule per link (link frame i).
+#[derive(Clone, Debug, Serialize)]
+pub struct CollisionJson {
+    /// `{"box": {...}}`.
+    pub base: BaseShapeJson,
+    /// `{"capsule": {...}}` per link, link 1 first.
+    pub links: Vec<LinkShapeJson>,
+}
+
+/// The base's shape.
+#[derive(Clone, Debug, Serialize)]
+pub struct BaseShapeJson {
+    /// The box, in the base frame.
+    #[serde(rename = "box")]
+    pub cuboid: BoxJson,
+}
+
+/// A box by centre and half-extents (m).
+#[derive(Clone, Debug, Serialize)]
+pub struct BoxJson {
+    /// Centre.
+    pub center: [f64; 3],
+    /// Half-extents along the frame's axes.
+    pub half_extents: [f64; 3],
+}
+
+/// A link's shape.
+#[derive(Clone, Debug, Serialize)]
+pub struct LinkShapeJson {
+    /// The capsule, in link frame i.
+    pub capsule: CapsuleJson,
+}
+
+/// A capsule: its axis segment and radius (m).
+#[derive(Clone, Debug, Serialize)]
+pub struct CapsuleJson {
+    /// Axis start.
+    pub from: [f64; 3],
+    /// Axis end.
+    pub to: [f64; 3],
+    /// Radius.
+    pub radius: f64,
+}
+
+impl CollisionJson {
+    fn of(m: &LoadedModel) -> CollisionJson {
+        let b = m.shapes.base();
+        CollisionJson {
+            base: BaseShapeJson {
+                cuboid: BoxJson {
+                    center: v3(&b.center),
+                    half_extents: v3(&b.half_extents),
+                },
+            },
+            links: m
+                .shapes
+                .links()
+                .iter()
+                .map(|c| LinkShapeJson {
+                    capsule: CapsuleJson {
+                        from: v3(&c.from),
+                        to: v3(&c.to),
+                        radius: c.radius,
+                    },
+                })
+                .collect(),
+        }
     }
 }
 
@@ -188,6 +261,25 @@ fn model_text(m: &LoadedModel) -> String {
             d.x,
             d.y,
             d.z
+        );
+    }
+    let b = m.shapes.base();
+    s += &format!(
+        "collision shapes:\n  base box (base frame): centre [{:.4}, {:.4}, {:.4}] m, half-extents [{:.4}, {:.4}, {:.4}] m\n",
+        b.center.x, b.center.y, b.center.z, b.half_extents.x, b.half_extents.y, b.half_extents.z
+    );
+    s += "  i  capsule axis in link frame i: from (m)        to (m)              radius (m)\n";
+    for (i, c) in m.shapes.links().iter().enumerate() {
+        s += &format!(
+            "  {}  [{:>7.4}, {:>7.4}, {:>7.4}]  [{:>7.4}, {:>7.4}, {:>7.4}]  {:.4}\n",
+            i + 1,
+            c.from.x,
+            c.from.y,
+            c.from.z,
+            c.to.x,
+            c.to.y,
+            c.to.z,
+            c.radius
         );
     }
     s += &format!(

@@ -4,7 +4,9 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use super::Summary;
+use spacearm_core::tracking::ArmLawConfig;
+
+use super::{Summary, TrackRun};
 use crate::output::Report;
 
 /// The report of `track`: SPEC §7's keys (the [`Summary`], flattened, so that a new figure
@@ -14,6 +16,11 @@ pub struct TrackReport {
     /// The summary figures.
     #[serde(flatten)]
     pub summary: Summary,
+    /// The objective tracked for (SPEC §7).
+    pub objective: &'static str,
+    /// Link clearance, start posture and arm-law figures.
+    #[serde(flatten)]
+    pub arm: ArmJson,
     /// Scene name.
     pub scene: String,
     /// Planner whose path was tracked.
@@ -58,6 +65,94 @@ pub struct TrackReport {
     pub csv: Option<String>,
 }
 
+/// The arm's figures of the report: every key is present under both objectives (`null` where
+/// it does not apply: no obstacles, or the length law).
+#[derive(Clone, Debug, Serialize)]
+pub struct ArmJson {
+    /// Smallest clearance of any body from any obstacle (m).
+    pub min_link_clearance_m: Option<f64>,
+    /// Its body ("base", "link 5").
+    pub min_link_clearance_body: Option<String>,
+    /// Its obstacle (1-based).
+    pub min_link_clearance_obstacle: Option<u8>,
+    /// When (s).
+    pub min_link_clearance_time_s: Option<f64>,
+    /// The clearance every body had to keep (m).
+    pub required_clearance_m: f64,
+    /// Samples where the arm law softened its clearance dampers.
+    pub clearance_softened_samples: usize,
+    /// Samples where it dropped its rate bounds.
+    pub rate_bounds_dropped_samples: usize,
+    /// The start posture the arm law chose.
+    pub start_posture: Option<StartJson>,
+    /// The arm law's settings.
+    pub arm_law: Option<LawJson>,
+}
+
+/// `"start_posture"` of the report.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct StartJson {
+    /// Swivel from the nearest solution (deg).
+    pub swivel_deg: f64,
+    /// Whether the look-ahead reached the goal from it.
+    pub feasible: bool,
+    /// Predicted final drift (deg).
+    pub predicted_drift_deg: f64,
+    /// Predicted smallest link clearance (m).
+    pub predicted_min_link_clearance_m: f64,
+    /// Candidates with a clear start.
+    pub candidates_clear: u8,
+    /// Candidates whose look-ahead reached the goal.
+    pub candidates_feasible: u8,
+}
+
+/// `"arm_law"` of the report.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct LawJson {
+    /// Damper margin (m).
+    pub margin_m: f64,
+    /// Damper influence distance (m).
+    pub influence_m: f64,
+    /// Damper time constant (s).
+    pub damper_time_constant_s: f64,
+    /// Weight of the joint rates.
+    pub rate_weight: f64,
+    /// Attitude pull (1/s).
+    pub attitude_gain_per_s: f64,
+}
+
+impl ArmJson {
+    /// The figures of `r`, tracked with `law` (`None`: the length law).
+    pub fn of(r: &TrackRun, law: Option<&ArmLawConfig<f64>>) -> ArmJson {
+        let s = &r.summary;
+        let c = s.min_link_clearance;
+        ArmJson {
+            min_link_clearance_m: c.map(|m| m.0),
+            min_link_clearance_body: c.map(|m| m.1.to_string()),
+            min_link_clearance_obstacle: c.map(|m| m.2),
+            min_link_clearance_time_s: c.map(|m| m.3),
+            required_clearance_m: r.required_clearance_m,
+            clearance_softened_samples: s.relaxed_samples[0],
+            rate_bounds_dropped_samples: s.relaxed_samples[1],
+            start_posture: r.start.map(|c| StartJson {
+                swivel_deg: c.swivel.to_degrees(),
+                feasible: c.feasible,
+                predicted_drift_deg: c.predicted_drift.to_degrees(),
+                predicted_min_link_clearance_m: c.predicted_clearance,
+                candidates_clear: c.candidates.0,
+                candidates_feasible: c.candidates.1,
+            }),
+            arm_law: law.map(|l| LawJson {
+                margin_m: l.margin,
+                influence_m: l.influence,
+                damper_time_constant_s: l.time_constant,
+                rate_weight: l.rate_weight,
+                attitude_gain_per_s: l.attitude_gain,
+            }),
+        }
+    }
+}
+
 /// `"workspace"` of the report.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct WorkspaceJson {
@@ -90,12 +185,13 @@ impl Report for TrackReport {
         let mut text = String::new();
         let _ = writeln!(
             text,
-            "scene      {} ({} path, seed {}, {} waypoints, {:.3} m long)",
+            "scene      {} ({} path, seed {}, {} waypoints, {:.3} m long), objective {}",
             self.scene,
             self.algorithm,
             self.seed,
             self.waypoints.len(),
-            self.path_length_m
+            self.path_length_m,
+            self.objective
         );
         let _ = writeln!(
             text,
@@ -114,12 +210,27 @@ impl Report for TrackReport {
             .iter()
             .map(|x| format!("{:.1}", x.to_degrees()))
             .collect();
-        let _ = writeln!(
-            text,
-            "initial q  [{}] deg ({} iterations, base held)",
-            qs.join(", "),
-            self.initial_solve_iterations
-        );
+        match &self.arm.start_posture {
+            Some(c) => {
+                let _ = writeln!(
+                    text,
+                    "initial q  [{}] deg (swivel {:.0} deg from the nearest solution; look-ahead: {} of {} clear starts reach the goal, predicted drift {:.3} deg)",
+                    qs.join(", "),
+                    c.swivel_deg,
+                    c.candidates_feasible,
+                    c.candidates_clear,
+                    c.predicted_drift_deg
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    text,
+                    "initial q  [{}] deg ({} iterations, base held)",
+                    qs.join(", "),
+                    self.initial_solve_iterations
+                );
+            }
+        }
         let _ = writeln!(
             text,
             "run        {:.2} s, {} samples at {} s, peak speed {} m/s",
@@ -139,11 +250,15 @@ impl Report for TrackReport {
             s.rate_limited_samples,
             s.guarded_samples
         );
+        let [ax, ay, az] = s.base_attitude_drift_axis_deg;
         let _ = writeln!(
             text,
-            "base       attitude drift {:.4} deg (max {:.4}), position drift {:.4} m",
+            "base       attitude drift {:.4} deg (max {:.4}; about x/y/z {ax:.4}/{ay:.4}/{az:.4}), position drift {:.4} m",
             s.base_attitude_drift_deg, s.max_base_attitude_drift_deg, s.base_position_drift_m
         );
+        if let Some(line) = self.arm.clearance_line(self.objective) {
+            text += &line;
+        }
         let _ = writeln!(
             text,
             "momentum   max residual {:.2e} of scale (P {:.3e} kg m/s, L {:.3e} kg m^2/s); system CoM drift {:.2e} m",
@@ -161,5 +276,30 @@ impl Report for TrackReport {
             let _ = writeln!(text, "plot       {f}");
         }
         text
+    }
+}
+
+impl ArmJson {
+    /// The text line of the link clearance (none without obstacles).
+    fn clearance_line(&self, objective: &str) -> Option<String> {
+        let (m, body, obstacle, t) = (
+            self.min_link_clearance_m?,
+            self.min_link_clearance_body.as_deref()?,
+            self.min_link_clearance_obstacle?,
+            self.min_link_clearance_time_s?,
+        );
+        let how = if objective == "arm" {
+            format!(
+                "; dampers softened in {} samples, rate bounds dropped in {}",
+                self.clearance_softened_samples, self.rate_bounds_dropped_samples
+            )
+        } else {
+            " (reported, not enforced)".to_string()
+        };
+        Some(format!(
+            "links      min clearance {:.2} mm ({body}, obstacle {obstacle}, t = {t:.2} s), required {:.2} mm{how}\n",
+            m * 1e3,
+            self.required_clearance_m * 1e3
+        ))
     }
 }
