@@ -31,13 +31,25 @@ pub mod arm_ref;
 pub mod arm_run;
 pub mod clearance_ref;
 pub mod cli;
+pub mod evaluate;
 pub mod frames;
 pub mod fuzz;
 pub mod kinematics_ref;
 pub mod qemu;
+pub mod scene_sets;
 pub mod scenes;
 
 use std::collections::BTreeSet;
+
+/// Runs `f` on a rayon pool whose threads have room for the host-sized grid, optimum and
+/// colony (each 0.3–0.6 MB, which a debug build moves through the stack).
+pub fn on_big_stacks<T: Send>(f: impl FnOnce() -> T + Send) -> Result<T, String> {
+    rayon::ThreadPoolBuilder::new()
+        .stack_size(64 << 20)
+        .build()
+        .map(|pool| pool.install(f))
+        .map_err(|e| e.to_string())
+}
 
 /// A point or vector.
 pub type P3 = [f64; 3];
