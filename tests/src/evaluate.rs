@@ -30,6 +30,25 @@ pub struct Setup {
     pub config: ColonyConfig,
     /// `f32` kernel instead of the fixed-point one.
     pub float: bool,
+    /// Restarts and stopping, emulated through the public API.
+    pub schedule: Schedule,
+}
+
+/// Restarts and a stopping rule emulated through the colony's public API ([`Colony::step`],
+/// [`Colony::start`]), to measure such mechanisms before they exist in the core. The
+/// configuration's `iterations` is the budget of the whole run; the shortest best path of all
+/// restarts is kept.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Schedule {
+    /// Fixed restarts: each runs `iterations / restarts` iterations (0 or 1: off).
+    pub restarts: u16,
+    /// Restart when the current colony's best has not improved for this many iterations (0: off).
+    pub restart_after: u32,
+    /// Stop when the overall best has not improved for this many iterations (0: off).
+    pub stop_after: u32,
+    /// When not 0: every second restart (k odd) runs with this β instead of the
+    /// configuration's (on a detour grid, a weaker or sharper heuristic).
+    pub explore_beta: u8,
 }
 
 impl Setup {
@@ -40,6 +59,7 @@ impl Setup {
             lambda: DETOUR_LAMBDA,
             config: ColonyConfig::improved(p),
             float: false,
+            schedule: Schedule::default(),
         }
     }
 
@@ -72,6 +92,10 @@ impl Setup {
             }
             "kernel" => self.float = v == "f32",
             "lambda" => self.lambda = num()?,
+            "restarts" => self.schedule.restarts = num()? as u16,
+            "restart_after" => self.schedule.restart_after = num()? as u32,
+            "stop_after" => self.schedule.stop_after = num()? as u32,
+            "explore_beta" => self.schedule.explore_beta = num()? as u8,
             "ants" => c.ants = num()? as u16,
             "iterations" => c.iterations = num()? as u16,
             "q0" => c.q0 = num()?,
@@ -171,37 +195,77 @@ impl Bench {
         })
     }
 
-    /// One colony run, its best path checked by the independent checker.
-    pub fn run(&self, config: &ColonyConfig, float: bool, seed: u64) -> Result<Run, String> {
-        if float {
-            self.run_with::<Float>(config, seed)
+    /// One run of `setup`, its best path checked by the independent checker.
+    pub fn run(&self, setup: &Setup, seed: u64) -> Result<Run, String> {
+        if setup.float {
+            self.run_with::<Float>(setup, seed)
         } else {
-            self.run_with::<Fixed>(config, seed)
+            self.run_with::<Fixed>(setup, seed)
         }
     }
 
-    fn run_with<K: Kernel>(&self, config: &ColonyConfig, seed: u64) -> Result<Run, String> {
+    /// Steps colonies through the schedule of [`Schedule`]: restart `k` (0 = the plain run,
+    /// seeded with `seed` itself) is seeded with `seed + (k << 32)`.
+    fn run_with<K: Kernel>(&self, setup: &Setup, seed: u64) -> Result<Run, String> {
         let name = &self.scene.name;
+        let sch = setup.schedule;
+        let budget = u32::from(setup.config.iterations);
+        let mut config = setup.config;
+        if sch.restarts > 1 {
+            config.iterations = (setup.config.iterations / sch.restarts).max(1);
+        }
         let mut colony = Box::new(HostColonyOf::<K>::new());
+        let (mut best, mut best_moves): (Option<Run>, Vec<u8>) = (None, Vec::new());
+        let (mut done, mut since_best) = (0u32, 0u32);
         let t = Instant::now();
-        colony
-            .start(&self.grid, config, seed)
-            .map_err(|e| format!("{name}: {e}"))?;
-        let progress = colony.run(&self.grid).map_err(|e| format!("{name}: {e}"))?;
+        'restarts: for k in 0u64.. {
+            let s = seed.wrapping_add(k << 32);
+            let mut cfg = config;
+            if sch.explore_beta > 0 && k % 2 == 1 {
+                cfg.beta = sch.explore_beta;
+            }
+            colony
+                .start(&self.grid, &cfg, s)
+                .map_err(|e| format!("{name}: {e}"))?;
+            loop {
+                let p = colony
+                    .step(&self.grid)
+                    .map_err(|e| format!("{name}: {e}"))?;
+                done += 1;
+                let b = colony.best().ok_or(format!("{name}: no best path"))?;
+                if best.is_none_or(|x| b.length < x.length) {
+                    best = Some(Run {
+                        length: b.length,
+                        found_at: done - 1,
+                        iterations: 0,
+                        ms: 0.0,
+                    });
+                    best_moves = b.moves.to_vec();
+                    since_best = 0;
+                } else {
+                    since_best += 1;
+                }
+                let stagnant = p.iteration - 1 - b.iteration;
+                if done >= budget || (sch.stop_after > 0 && since_best >= sch.stop_after) {
+                    break 'restarts;
+                }
+                if p.done || (sch.restart_after > 0 && stagnant >= sch.restart_after) {
+                    break;
+                }
+            }
+        }
         let ms = t.elapsed().as_secs_f64() * 1e3;
-        let best = colony.best().ok_or(format!("{name}: no best path"))?;
-        let path: GridPath<{ HOST_MOVES + 1 }> = colony
-            .best_path(&self.grid)
+        let best = best.ok_or(format!("{name}: no run"))?;
+        let path: GridPath<{ HOST_MOVES + 1 }> = GridPath::from_moves(&self.grid, &best_moves)
             .ok_or(format!("{name}: best path is not a grid path"))?;
         let pts = bridge::world_points(&self.grid, &path);
         self.checker
             .check_path(&pts, best.length)
             .map_err(|f| format!("{name} seed {seed}: invalid path: {f:?}"))?;
         Ok(Run {
-            length: best.length,
-            found_at: best.iteration,
-            iterations: progress.iteration,
+            iterations: done,
             ms,
+            ..best
         })
     }
 }
@@ -236,7 +300,7 @@ pub fn colony_on(
         .collect();
     let runs: Vec<Run> = crate::on_big_stacks(|| {
         jobs.par_iter()
-            .map(|&(i, s)| benches[i].run(&setup.config, setup.float, s))
+            .map(|&(i, s)| benches[i].run(setup, s))
             .collect::<Result<Vec<_>, _>>()
     })??;
     let per = runs.len() / benches.len().max(1);

@@ -55,9 +55,9 @@ impl Family {
 }
 
 /// Seeds of the tuning set, per family: defaults are settled on these.
-pub const TUNING: std::ops::RangeInclusive<u64> = 1..=16;
+pub const TUNING: std::ops::RangeInclusive<u64> = 1..=48;
 /// Seeds of the held-out set, per family: never tuned on, only judged.
-pub const HELD_OUT: std::ops::RangeInclusive<u64> = 1001..=1010;
+pub const HELD_OUT: std::ops::RangeInclusive<u64> = 2001..=2010;
 
 /// Attempts before a seed gives up (never reached by the committed sets).
 const ATTEMPTS: u64 = 1000;
