@@ -5,9 +5,9 @@
 //!
 //! ```text
 //! cargo run --release -p spacearm-core --example tune -- [key=value ...]
-//!   algo=improved|classic   preset=tuned|paper   kernel=fixed|f32
+//!   algo=improved|classic   preset=tuned|paper|robust   kernel=fixed|f32
 //!   heuristic=ratio|product|detour   lambda=3.0 (detour sharpness)
-//!   ants= iterations= q0= decay= rho= tau0= tau_min= beta= runs=100
+//!   ants= iterations= q0= decay= rho= tau0= tau_min= beta= restart_after= stop_after= runs=100
 //!   memory=1 (print the paper-scene planner's RAM: grid + fixed colony, and stop)
 //! ```
 //!
@@ -124,6 +124,8 @@ fn run() -> Result<(), String> {
             "tau0" => cfg.tau0_ratio = *x,
             "tau_min" => cfg.tau_min_ratio = *x,
             "beta" => cfg.beta = *x as u8,
+            "restart_after" => cfg.restart_after = *x as u16,
+            "stop_after" => cfg.stop_after = *x as u16,
             "memory" => println!(
                 "memory: grid {} B, fixed colony {} B, total {} B",
                 SmallGrid::memory_bytes(),

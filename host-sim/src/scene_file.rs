@@ -124,6 +124,8 @@ struct FileAco {
     k: Option<f64>,
     tau0_ratio: Option<f64>,
     tau_min_ratio: Option<f64>,
+    restart_after: Option<u16>,
+    stop_after: Option<u16>,
 }
 
 /// A loaded scene: the validated core scene plus what the file says about the colony.
@@ -135,7 +137,7 @@ pub struct SceneFile {
     pub name: String,
     /// The validated scene.
     pub scene: Scene,
-    /// The improved colony's preset (`[aco] preset`, default `tuned`).
+    /// The improved colony's preset (`[aco] preset`, default [`Preset::default`]: `robust`).
     pub preset: Preset,
     /// The improved colony's configuration: the preset with the file's overrides.
     pub improved: ColonyConfig,
@@ -356,6 +358,8 @@ fn colony_settings(
     c.deposit = a.k.unwrap_or(c.deposit);
     c.tau0_ratio = a.tau0_ratio.unwrap_or(c.tau0_ratio);
     c.tau_min_ratio = a.tau_min_ratio.unwrap_or(c.tau_min_ratio);
+    c.restart_after = a.restart_after.unwrap_or(c.restart_after);
+    c.stop_after = a.stop_after.unwrap_or(c.stop_after);
     if let Err(e) = c.validate() {
         let line = aco.map(|s| line_of(text, s.span().start));
         return Err(located(path, line, &format!("aco: {e}")));

@@ -11,6 +11,7 @@ use crate::scene_sets::Generated;
 use rayon::prelude::*;
 use spacearm_core::colony::{Colony, ColonyConfig, Fixed, Float, Kernel, Preset};
 use spacearm_core::grid::{DETOUR_LAMBDA, Heuristic};
+use spacearm_core::params::Choice;
 use spacearm_core::path::GridPath;
 use spacearm_core::reference::{
     HOST_ANTS, HOST_ITERATIONS, HOST_MOVES, HOST_POINTS, HostGrid, HostOptimum, HostPath,
@@ -30,25 +31,6 @@ pub struct Setup {
     pub config: ColonyConfig,
     /// `f32` kernel instead of the fixed-point one.
     pub float: bool,
-    /// Restarts and stopping, emulated through the public API.
-    pub schedule: Schedule,
-}
-
-/// Restarts and a stopping rule emulated through the colony's public API ([`Colony::step`],
-/// [`Colony::start`]), to measure such mechanisms before they exist in the core. The
-/// configuration's `iterations` is the budget of the whole run; the shortest best path of all
-/// restarts is kept.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Schedule {
-    /// Fixed restarts: each runs `iterations / restarts` iterations (0 or 1: off).
-    pub restarts: u16,
-    /// Restart when the current colony's best has not improved for this many iterations (0: off).
-    pub restart_after: u32,
-    /// Stop when the overall best has not improved for this many iterations (0: off).
-    pub stop_after: u32,
-    /// When not 0: every second restart (k odd) runs with this β instead of the
-    /// configuration's (on a detour grid, a weaker or sharper heuristic).
-    pub explore_beta: u8,
 }
 
 impl Setup {
@@ -59,7 +41,6 @@ impl Setup {
             lambda: DETOUR_LAMBDA,
             config: ColonyConfig::improved(p),
             float: false,
-            schedule: Schedule::default(),
         }
     }
 
@@ -76,11 +57,7 @@ impl Setup {
         let c = &mut self.config;
         match k {
             "preset" => {
-                *self = Setup::preset(match v {
-                    "paper" => Preset::Paper,
-                    "tuned" => Preset::Tuned,
-                    _ => return Err(format!("unknown preset {v}")),
-                })
+                *self = Setup::preset(Preset::from_name(v).ok_or(format!("unknown preset {v}"))?)
             }
             "heuristic" => {
                 self.heuristic = match v {
@@ -92,10 +69,8 @@ impl Setup {
             }
             "kernel" => self.float = v == "f32",
             "lambda" => self.lambda = num()?,
-            "restarts" => self.schedule.restarts = num()? as u16,
-            "restart_after" => self.schedule.restart_after = num()? as u32,
-            "stop_after" => self.schedule.stop_after = num()? as u32,
-            "explore_beta" => self.schedule.explore_beta = num()? as u8,
+            "restart_after" => c.restart_after = num()? as u16,
+            "stop_after" => c.stop_after = num()? as u16,
             "ants" => c.ants = num()? as u16,
             "iterations" => c.iterations = num()? as u16,
             "q0" => c.q0 = num()?,
@@ -204,68 +179,28 @@ impl Bench {
         }
     }
 
-    /// Steps colonies through the schedule of [`Schedule`]: restart `k` (0 = the plain run,
-    /// seeded with `seed` itself) is seeded with `seed + (k << 32)`.
     fn run_with<K: Kernel>(&self, setup: &Setup, seed: u64) -> Result<Run, String> {
         let name = &self.scene.name;
-        let sch = setup.schedule;
-        let budget = u32::from(setup.config.iterations);
-        let mut config = setup.config;
-        if sch.restarts > 1 {
-            config.iterations = (setup.config.iterations / sch.restarts).max(1);
-        }
         let mut colony = Box::new(HostColonyOf::<K>::new());
-        let (mut best, mut best_moves): (Option<Run>, Vec<u8>) = (None, Vec::new());
-        let (mut done, mut since_best) = (0u32, 0u32);
         let t = Instant::now();
-        'restarts: for k in 0u64.. {
-            let s = seed.wrapping_add(k << 32);
-            let mut cfg = config;
-            if sch.explore_beta > 0 && k % 2 == 1 {
-                cfg.beta = sch.explore_beta;
-            }
-            colony
-                .start(&self.grid, &cfg, s)
-                .map_err(|e| format!("{name}: {e}"))?;
-            loop {
-                let p = colony
-                    .step(&self.grid)
-                    .map_err(|e| format!("{name}: {e}"))?;
-                done += 1;
-                let b = colony.best().ok_or(format!("{name}: no best path"))?;
-                if best.is_none_or(|x| b.length < x.length) {
-                    best = Some(Run {
-                        length: b.length,
-                        found_at: done - 1,
-                        iterations: 0,
-                        ms: 0.0,
-                    });
-                    best_moves = b.moves.to_vec();
-                    since_best = 0;
-                } else {
-                    since_best += 1;
-                }
-                let stagnant = p.iteration - 1 - b.iteration;
-                if done >= budget || (sch.stop_after > 0 && since_best >= sch.stop_after) {
-                    break 'restarts;
-                }
-                if p.done || (sch.restart_after > 0 && stagnant >= sch.restart_after) {
-                    break;
-                }
-            }
-        }
+        colony
+            .start(&self.grid, &setup.config, seed)
+            .map_err(|e| format!("{name}: {e}"))?;
+        let progress = colony.run(&self.grid).map_err(|e| format!("{name}: {e}"))?;
         let ms = t.elapsed().as_secs_f64() * 1e3;
-        let best = best.ok_or(format!("{name}: no run"))?;
-        let path: GridPath<{ HOST_MOVES + 1 }> = GridPath::from_moves(&self.grid, &best_moves)
+        let best = colony.best().ok_or(format!("{name}: no best path"))?;
+        let path: GridPath<{ HOST_MOVES + 1 }> = colony
+            .best_path(&self.grid)
             .ok_or(format!("{name}: best path is not a grid path"))?;
         let pts = bridge::world_points(&self.grid, &path);
         self.checker
             .check_path(&pts, best.length)
             .map_err(|f| format!("{name} seed {seed}: invalid path: {f:?}"))?;
         Ok(Run {
-            iterations: done,
+            length: best.length,
+            found_at: best.iteration,
+            iterations: progress.iteration,
             ms,
-            ..best
         })
     }
 }

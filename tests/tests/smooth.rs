@@ -431,6 +431,8 @@ fn plan_smooth_adds_the_spec_keys_and_keeps_the_others() {
         smooth,
         colony: ColonyFlags {
             preset: None,
+            restart_after: None,
+            stop_after: None,
             kernel: Default::default(),
             heuristic: None,
         },

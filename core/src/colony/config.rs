@@ -16,6 +16,8 @@ const PAPER: ColonyConfig = ColonyConfig {
     tau_min_ratio: 0.001,
     alpha: 1,
     beta: 1,
+    restart_after: 0,
+    stop_after: 0,
 };
 
 /// [`Preset::Tuned`]: the paper's rules and numbers but for the greedy share and the local
@@ -24,6 +26,14 @@ const TUNED: ColonyConfig = ColonyConfig {
     q0: 0.95,
     local_decay: 0.3,
     ..PAPER
+};
+
+/// [`Preset::Robust`]: tuned's numbers with the two mechanisms; their counts were measured
+/// on the random tuning scenes (`tests/src/bin/scenes.rs`), see the README.
+const ROBUST: ColonyConfig = ColonyConfig {
+    restart_after: 10,
+    stop_after: 60,
+    ..TUNED
 };
 
 /// Smallest `tau_min_ratio` (and so `tau0_ratio`): one unit of the fixed kernel's Q16
@@ -73,6 +83,18 @@ pub struct ColonyConfig {
     /// τ·H) unless changed. On a [`Detour`](crate::params::Heuristic::Detour) grid,
     /// η^β = S^β·e^(−β·λ·(D + Q*)).
     pub beta: u8,
+    /// Improved: stagnation-triggered pheromone reinitialisation (a stated change to the
+    /// paper's algorithm; 0 = off, the paper's behaviour). When the best path since the last
+    /// (re)initialisation has not improved for this many iterations, every point's τ goes
+    /// back to τ0 and that path is forgotten, so the global update (eq. 12) reinforces the
+    /// new colony's own best from then on. The run's best path is kept and reported. Why: a
+    /// colony that has converged into a corridor stays there; a fresh one with the same
+    /// heuristic often finds another (random scenes: 90% → 96% optimal, README).
+    pub restart_after: u16,
+    /// Stopping rule (0 = off): the run ends when its best path has not improved for this
+    /// many iterations, before `iterations` if it comes first. The best path is the same as
+    /// without the rule whenever no later iteration would have improved it.
+    pub stop_after: u16,
 }
 
 impl ColonyConfig {
@@ -89,6 +111,8 @@ impl ColonyConfig {
         tau_min_ratio: 0.0,
         alpha: 0,
         beta: 0,
+        restart_after: 0,
+        stop_after: 0,
     };
 
     /// The improved colony with a preset (build the grid with [`Preset::heuristic`]).
@@ -96,6 +120,7 @@ impl ColonyConfig {
         match preset {
             Preset::Paper => PAPER,
             Preset::Tuned => TUNED,
+            Preset::Robust => ROBUST,
         }
     }
 
@@ -116,6 +141,8 @@ impl ColonyConfig {
             tau_min_ratio: 1.0,
             alpha: 1,
             beta: 2,
+            restart_after: 0,
+            stop_after: 0,
         }
     }
 

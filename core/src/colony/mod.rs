@@ -19,6 +19,7 @@ mod kernel;
 mod pheromone;
 #[cfg(feature = "reference-walk")]
 mod reference_walk;
+mod restart;
 mod targets;
 #[cfg(test)]
 mod tuned_tests;
@@ -58,6 +59,14 @@ pub struct Colony<K: Kernel, const P: usize, const N: usize, const A: usize, con
     best_exact: f64,
     best_iter: u32,
     has_best: bool,
+    /// The best path since the last (re)initialisation of the pheromone (an *epoch*): what
+    /// the global update reinforces. Without reinitialisation it is the run's best.
+    epoch_moves: [u8; N],
+    epoch_len: K::Length,
+    epoch_iter: u32,
+    has_epoch: bool,
+    /// Reinitialisations so far in this run.
+    restarts: u32,
     history: [f64; I],
     iter: u32,
     moves: usize,
@@ -94,6 +103,11 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             best_exact: 0.0,
             best_iter: 0,
             has_best: false,
+            epoch_moves: [0; N],
+            epoch_len: K::LEN_ZERO,
+            epoch_iter: 0,
+            has_epoch: false,
+            restarts: 0,
             history: [0.0; I],
             iter: 0,
             moves: 0,
@@ -160,6 +174,9 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         self.has_best = false;
         self.best_iter = 0;
         self.best_exact = 0.0;
+        self.has_epoch = false;
+        self.epoch_iter = 0;
+        self.restarts = 0;
         self.iter = 0;
         self.state = State::Running;
         Ok(())
@@ -202,13 +219,16 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             *h = self.best_exact;
         }
         self.iter += 1;
-        if self.iter >= u32::from(self.config.iterations) {
+        if self.iter >= u32::from(self.config.iterations) || self.converged() {
             self.state = State::Done;
+        } else if self.stagnant() {
+            self.reinitialise();
         }
         Ok(self.progress())
     }
 
-    /// Steps until the configured number of iterations is done.
+    /// Steps until the configured number of iterations is done, or the stopping rule
+    /// ([`ColonyConfig::stop_after`]) ends the run.
     pub fn run<const L: usize, const W: usize>(
         &mut self,
         grid: &Grid<P, L, W>,
@@ -255,6 +275,11 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         self.state == State::Done
     }
 
+    /// Pheromone reinitialisations so far in this run ([`ColonyConfig::restart_after`]).
+    pub fn restarts(&self) -> u32 {
+        self.restarts
+    }
+
     /// The move sequences of the latest iteration's ants, in ant order (empty before the
     /// first iteration). Read-only, for post-processing such as smoothing the best few
     /// distinct paths of the population (see [`crate::smooth`]).
@@ -278,20 +303,31 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         }
     }
 
-    /// Records ant `a`'s path when it beats the best so far (strictly shorter).
+    /// Records ant `a`'s path as the epoch's best when it is strictly shorter than that, and
+    /// as the run's best when it is strictly shorter than that too.
     fn offer_best<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>, a: usize) {
         let Some(&len) = self.lens.get(a) else { return };
-        let shorter = len.partial_cmp(&self.best_len) == Some(core::cmp::Ordering::Less);
-        if self.has_best && !shorter {
+        let shorter = |than: K::Length| len.partial_cmp(&than) == Some(core::cmp::Ordering::Less);
+        // The run's best is never longer than the epoch's, so this also rules it out.
+        if self.has_epoch && !shorter(self.epoch_len) {
             return;
         }
-        let (Some(src), Some(dst)) = (self.paths.get(a), self.best_moves.get_mut(..self.moves))
-        else {
+        let Some(src) = self.paths.get(a).and_then(|p| p.get(..self.moves)) else {
             return;
         };
-        if let Some(src) = src.get(..self.moves) {
+        if let Some(dst) = self.epoch_moves.get_mut(..self.moves) {
             dst.copy_from_slice(src);
         }
+        self.epoch_len = len;
+        self.epoch_iter = self.iter;
+        self.has_epoch = true;
+        if self.has_best && !shorter(self.best_len) {
+            return;
+        }
+        let Some(dst) = self.best_moves.get_mut(..self.moves) else {
+            return;
+        };
+        dst.copy_from_slice(src);
         self.best_len = len;
         self.best_exact = exact_length(grid, dst);
         self.best_iter = self.iter;

@@ -8,16 +8,17 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     Colony<K, P, N, A, I>
 {
     /// Improved colony, eqs. (12)–(13): every point of the best path so far moves toward
-    /// K / L_best.
+    /// K / L_best. "So far" is since the last pheromone (re)initialisation: without
+    /// [`ColonyConfig::restart_after`](super::ColonyConfig::restart_after), the whole run.
     pub(super) fn reinforce_best<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>) {
-        if !self.has_best {
+        if !self.has_epoch {
             return;
         }
-        let delta = K::deposit_for(&self.consts, self.best_len);
+        let delta = K::deposit_for(&self.consts, self.epoch_len);
         let mut at = grid.start();
         self.global_at(at, delta);
         for m in 0..self.moves {
-            let o = self.best_moves.get(m).copied().unwrap_or(0);
+            let o = self.epoch_moves.get(m).copied().unwrap_or(0);
             at = grid.target(at, usize::from(o));
             self.global_at(at, delta);
         }

@@ -132,7 +132,7 @@ mod tests {
         // SPEC §1 and §7, and the command lines of host-sim.
         assert_eq!(names::<Heuristic>(), ["ratio", "product", "detour"]);
         assert_eq!(names::<Algorithm>(), ["improved", "classic", "optimal"]);
-        assert_eq!(names::<Preset>(), ["paper", "tuned"]);
+        assert_eq!(names::<Preset>(), ["paper", "tuned", "robust"]);
         assert_eq!(names::<Objective>(), ["length", "arm"]);
         assert_eq!(names::<KernelKind>(), ["fixed", "f32"]);
         assert_eq!(names::<MainAxis>(), ["x", "start-goal"]);

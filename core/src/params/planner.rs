@@ -69,26 +69,35 @@ choice! {
         /// where it keeps exactly the paper's rules. Paper scene, seeds 1..=100: mean +14% over
         /// the grid optimum, none optimal.
         Paper = (0, "paper", "The paper's Table 4"),
-        /// The default: the paper's rules (eqs. 9–13, q0 rule, clamp) with q0 = 0.95, ς = 0.3,
-        /// ρ = 0.2, 20 ants, 100 iterations, K = 100, τ0 = 0.01·τmax, τmin = 0.001·τmax, on a
-        /// [`Heuristic::Detour`] grid (λ = 3). Paper scene, seeds 1..=100: every run reaches
-        /// the grid optimum (on a Ratio grid the same numbers give +3.1%: the ratio
-        /// heuristic's preference for straight moves, not the parameters, was the limit).
-        /// Measured with `examples/tune.rs`.
+        /// The paper's rules (eqs. 9–13, q0 rule, clamp) with q0 = 0.95, ς = 0.3, ρ = 0.2, 20
+        /// ants, 100 iterations, K = 100, τ0 = 0.01·τmax, τmin = 0.001·τmax, on a
+        /// [`Heuristic::Detour`] grid (λ = 3), tuned on the paper scene. Paper scene, seeds
+        /// 1..=100: every run reaches the grid optimum (on a Ratio grid the same numbers give
+        /// +3.1%: the ratio heuristic's preference for straight moves, not the parameters, was
+        /// the limit). Measured with `examples/tune.rs`. On the random tuning scenes
+        /// (`spacearm-tests`' `scenes` tool) it is optimal in 90% of runs and three of 96
+        /// scenes end above +0.5%: hence [`Preset::Robust`].
+        Tuned = (1, "tuned", "Tuned on the paper scene (the previous default)"),
+        /// The default: [`Preset::Tuned`]'s numbers plus two stated changes to the paper's
+        /// algorithm, settled on 96 random scenes (frustum fields and cluttered scenes, not the
+        /// paper scene): stagnation-triggered pheromone reinitialisation after 10 iterations
+        /// without a shorter path since the last (re)initialisation, and a stop after 60
+        /// iterations without a shorter path in the run (`ColonyConfig::restart_after`,
+        /// `ColonyConfig::stop_after`). Figures: README, "Robust defaults".
         #[default]
-        Tuned = (1, "tuned", "The project's measured best"),
+        Robust = (2, "robust", "The project's default: settled on random scenes, restarts and stops"),
     }
 }
 
 impl Preset {
     /// The grid heuristic this preset's parameters are meant for: build the grid with it
-    /// (`Paper`: [`Heuristic::Ratio`], the SPEC default η = S/(D·Q); `Tuned`:
+    /// (`Paper`: [`Heuristic::Ratio`], the SPEC default η = S/(D·Q); `Tuned` and `Robust`:
     /// [`Heuristic::Detour`]). A colony runs on whatever grid it is given; this says which one
     /// the measured figures refer to.
     pub const fn heuristic(self) -> Heuristic {
         match self {
             Preset::Paper => Heuristic::Ratio,
-            Preset::Tuned => Heuristic::Detour,
+            Preset::Tuned | Preset::Robust => Heuristic::Detour,
         }
     }
 }

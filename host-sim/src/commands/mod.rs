@@ -17,9 +17,17 @@ use spacearm_core::params::{Heuristic, KernelKind, Preset};
 /// Colony options shared by `plan` and `bench`.
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct ColonyFlags {
-    /// Improved-colony preset; default: the scene file's `[aco] preset` (else `tuned`).
+    /// Improved-colony preset; default: the scene file's `[aco] preset` (else `robust`).
     #[arg(long, value_parser = parser::<Preset>())]
     pub preset: Option<Preset>,
+    /// Reinitialise the pheromone after K iterations without a shorter path since the last
+    /// (re)initialisation (0: never); default: the preset's (robust: 10) or `[aco] restart_after`.
+    #[arg(long, value_name = "K")]
+    pub restart_after: Option<u16>,
+    /// Stop after K iterations without a shorter path (0: run every iteration); default: the
+    /// preset's (robust: 60) or `[aco] stop_after`.
+    #[arg(long, value_name = "K")]
+    pub stop_after: Option<u16>,
     /// Colony arithmetic.
     #[arg(long, value_parser = parser::<KernelKind>(), default_value_t = KernelKind::Fixed)]
     pub kernel: KernelKind,
@@ -35,12 +43,16 @@ impl ColonyFlags {
         self.heuristic.unwrap_or_else(|| file.preset.heuristic())
     }
 
-    /// Applies `--preset` to a loaded scene file (replacing its `[aco]` settings).
+    /// Applies `--preset` to a loaded scene file (replacing its `[aco]` settings), then
+    /// `--restart-after` and `--stop-after`.
     pub fn apply(&self, file: &mut crate::scene_file::SceneFile) {
         if let Some(p) = self.preset {
             file.preset = p;
             file.improved = spacearm_core::colony::ColonyConfig::improved(file.preset);
         }
+        let c = &mut file.improved;
+        c.restart_after = self.restart_after.unwrap_or(c.restart_after);
+        c.stop_after = self.stop_after.unwrap_or(c.stop_after);
     }
 }
 

@@ -1,9 +1,10 @@
 //! `host-sim verify`: determinism and golden hashes.
 //!
-//! Every scene under `--scenes`, every planner (improved with both presets, classic,
+//! Every scene under `--scenes`, every planner (improved with every preset, classic,
 //! optimal), both colony kernels and seeds 1..=N run twice; the two runs must agree bit
-//! for bit. Each preset runs on its own grid (paper: ratio heuristic, tuned: detour), the
-//! classic colony on both. Then each result is compared with `--golden/<scene>.txt`, one
+//! for bit. Each preset runs on its own grid (paper: ratio heuristic, tuned and robust:
+//! detour), the classic colony on both; robust, on the grid tuned already had, adds only its
+//! improved runs. Then each result is compared with `--golden/<scene>.txt`, one
 //! line per run: `<heuristic> <method> <kernel> <preset> <seed> <length> <hash>`, matched by
 //! its first five fields, so goldens blessed with more seeds check a run with fewer (the
 //! lines of higher seeds are counted as not checked). `--bless` writes those files from the
@@ -31,6 +32,9 @@ use spacearm_core::colony::ColonyConfig;
 use spacearm_core::params::{Algorithm, KernelKind, Preset};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+/// The presets verify runs, in golden-line order.
+const PRESETS: [Preset; 3] = [Preset::Paper, Preset::Tuned, Preset::Robust];
 
 /// Arguments of `verify`.
 #[derive(clap::Args, Debug)]
@@ -120,15 +124,16 @@ pub fn run(a: &VerifyArgs) -> Result<Finished<VerifyReport>, CliError> {
         files::check_output_dir(&a.golden)?;
     }
     let entries = entries(a)?;
+    let per_scene: usize = PRESETS.iter().map(|&p| cases(p, a.seeds).len()).sum();
     let bar = a.common.mode().progress(
-        entries.len() as u64 * 2 * cases(Preset::Paper, a.seeds).len() as u64,
+        entries.len() as u64 * 2 * per_scene as u64,
         "runs",
     );
     let mut scenes = Vec::new();
     let mut files = Outputs::new();
     for e in &entries {
         let mut lines = Vec::new();
-        for preset in [Preset::Paper, Preset::Tuned] {
+        for preset in PRESETS {
             let p = Prepared::new(SceneFile::load(&e.path)?, preset.heuristic())?;
             lines.extend(golden_lines(&p, preset, a.seeds, &bar)?);
         }
@@ -171,12 +176,17 @@ fn entries(a: &VerifyArgs) -> Result<Vec<Entry>, CliError> {
                 file.name
             )));
         }
-        let per_seed: f64 = [Preset::Paper, Preset::Tuned]
+        let per_seed: f64 = PRESETS
             .iter()
             .map(|&preset| {
                 let improved =
                     limits::candidates_per_run(&file.scene, &ColonyConfig::improved(preset));
-                let classic = limits::candidates_per_run(&file.scene, &ColonyConfig::classic());
+                // Robust shares tuned's grid and adds no classic runs (`cases`).
+                let classic = if preset == Preset::Robust {
+                    0.0
+                } else {
+                    limits::candidates_per_run(&file.scene, &ColonyConfig::classic())
+                };
                 // Two kernels, each run twice.
                 4.0 * (improved + classic)
             })
@@ -224,16 +234,27 @@ fn scene_files(dir: &Path) -> Result<Vec<PathBuf>, CliError> {
     Ok(out)
 }
 
-/// The runs on the grid of `preset`: the optimum, then both colonies in both kernels.
+/// The runs on the grid of `preset`: the optimum, then both colonies in both kernels. A
+/// preset whose grid an earlier preset already had (robust, on tuned's detour grid) adds
+/// only its improved runs, so that every earlier line stays as it was.
 fn cases(preset: Preset, seeds: u64) -> Vec<Case> {
-    let mut v = vec![Case {
-        method: Algorithm::Optimal,
-        kernel: KernelKind::Fixed,
-        preset,
-        seed: 0,
-    }];
+    let shared = preset == Preset::Robust;
+    let mut v = Vec::new();
+    if !shared {
+        v.push(Case {
+            method: Algorithm::Optimal,
+            kernel: KernelKind::Fixed,
+            preset,
+            seed: 0,
+        });
+    }
+    let methods: &[Algorithm] = if shared {
+        &[Algorithm::Improved]
+    } else {
+        &[Algorithm::Improved, Algorithm::Classic]
+    };
     for kernel in [KernelKind::Fixed, KernelKind::Float] {
-        for method in [Algorithm::Improved, Algorithm::Classic] {
+        for &method in methods {
             for seed in 1..=seeds {
                 v.push(Case {
                     method,

@@ -40,7 +40,7 @@ enum Command {
         /// Print the per-scene table as Markdown.
         #[arg(long)]
         markdown: bool,
-        /// Overrides: preset=paper|tuned heuristic=ratio|detour lambda= q0= decay= rho= ...
+        /// Overrides: preset=paper|tuned|robust heuristic=ratio|detour lambda= q0= decay= rho= restart_after= stop_after= ...
         overrides: Vec<String>,
     },
 }
