@@ -12,6 +12,7 @@
 pub mod choice;
 pub mod cli;
 pub mod commands;
+pub mod convergence;
 pub mod error;
 pub mod exact;
 pub mod files;

@@ -77,8 +77,16 @@ pub struct Outcome {
     pub history: Vec<f64>,
     /// SPEC §5 hash.
     pub hash: u64,
+    /// Iterations run (fewer than configured when the stopping rule ended the run; 0 for
+    /// the optimum).
+    pub iterations: u32,
+    /// Pheromone reinitialisations (0 for the optimum).
+    pub restarts: u32,
     /// Wall time of the run in milliseconds (not part of the result's identity).
     pub millis: f64,
+    /// Wall time from the start of the run to the end of the iteration that found the best
+    /// path, milliseconds (the whole run for the optimum; not part of the identity).
+    pub millis_to_best: f64,
 }
 
 impl Outcome {
@@ -88,6 +96,8 @@ impl Outcome {
             && self.length.to_bits() == other.length.to_bits()
             && self.best_iteration == other.best_iteration
             && self.hash == other.hash
+            && self.iterations == other.iterations
+            && self.restarts == other.restarts
             && self.history.len() == other.history.len()
             && self
                 .history
@@ -115,18 +125,33 @@ fn run_inner(
     population: Option<&mut Vec<Vec<u8>>>,
 ) -> Result<Outcome, CliError> {
     let t = Instant::now();
-    let (path, best_iteration, history) = match (req.method, req.kernel) {
+    let run = match (req.method, req.kernel) {
         (Algorithm::Optimal, _) => {
             let mut opt = Box::new(HostOptimum::new());
             let path: HostPath = opt
                 .solve(&p.grid)
                 .map_err(|e| CliError::input(format!("{}: {e}", p.file.path.display())))?;
-            (path, 0, Vec::new())
+            ColonyRun {
+                path,
+                best_iteration: 0,
+                history: Vec::new(),
+                iterations: 0,
+                restarts: 0,
+                millis_to_best: None,
+            }
         }
-        (m, KernelKind::Fixed) => colony_run::<Fixed>(p, m, req, population)?,
-        (m, KernelKind::Float) => colony_run::<Float>(p, m, req, population)?,
+        (m, KernelKind::Fixed) => colony_run::<Fixed>(p, m, req, t, population)?,
+        (m, KernelKind::Float) => colony_run::<Float>(p, m, req, t, population)?,
     };
     let millis = t.elapsed().as_secs_f64() * 1e3;
+    let ColonyRun {
+        path,
+        best_iteration,
+        history,
+        iterations,
+        restarts,
+        millis_to_best,
+    } = run;
     Ok(Outcome {
         points: path.points().to_vec(),
         world: path
@@ -141,8 +166,21 @@ fn run_inner(
         best_iteration,
         history,
         hash: path.hash(&p.grid),
+        iterations,
+        restarts,
         millis,
+        millis_to_best: millis_to_best.unwrap_or(millis),
     })
+}
+
+/// What a colony run gives besides the wall time.
+struct ColonyRun {
+    path: HostPath,
+    best_iteration: u32,
+    history: Vec<f64>,
+    iterations: u32,
+    restarts: u32,
+    millis_to_best: Option<f64>,
 }
 
 type HostColonyOf<K> = spacearm_core::colony::Colony<
@@ -153,12 +191,15 @@ type HostColonyOf<K> = spacearm_core::colony::Colony<
     { spacearm_core::reference::HOST_ITERATIONS },
 >;
 
+/// Steps a colony to its end, timing the iteration that found the best path (`t` started
+/// before the run).
 fn colony_run<K: Kernel>(
     p: &Prepared,
     method: Algorithm,
     req: &Request,
+    t: Instant,
     population: Option<&mut Vec<Vec<u8>>>,
-) -> Result<(HostPath, u32, Vec<f64>), CliError> {
+) -> Result<ColonyRun, CliError> {
     // About 0.3 MB: on the heap, not on a rayon worker's stack.
     let mut colony = Box::new(HostColonyOf::<K>::new());
     let mut config = req.config;
@@ -167,20 +208,62 @@ fn colony_run<K: Kernel>(
         CliError::input(format!("{}: {e}", p.file.path.display()))
     };
     colony.start(&p.grid, &config, req.seed).map_err(bad)?;
-    colony.run(&p.grid).map_err(bad)?;
+    let mut millis_to_best = None;
+    let mut epochs: Vec<Vec<u8>> = Vec::new();
+    loop {
+        let progress = colony.step(&p.grid).map_err(bad)?;
+        let found = colony.best().map(|b| b.iteration + 1) == Some(progress.iteration);
+        if found {
+            millis_to_best = Some(t.elapsed().as_secs_f64() * 1e3);
+        }
+        if population.is_some() {
+            collect_epoch_best(&colony, &p.grid, &mut epochs);
+        }
+        if progress.done {
+            break;
+        }
+    }
     let best = colony
         .best()
         .ok_or_else(|| CliError::internal("a finished run has no best path"))?;
-    let iteration = best.iteration;
+    let best_iteration = best.iteration;
     let path: HostPath = colony
         .best_path(&p.grid)
         .ok_or_else(|| CliError::internal("the best path is not a valid grid path"))?;
     if let Some(pop) = population {
         pop.clear();
         pop.push(best.moves.to_vec());
+        pop.extend(epochs);
         pop.extend(colony.ant_paths().map(<[u8]>::to_vec));
     }
-    Ok((path, iteration, colony.history().to_vec()))
+    Ok(ColonyRun {
+        path,
+        best_iteration,
+        history: colony.history().to_vec(),
+        iterations: colony.history().len() as u32,
+        restarts: colony.restarts(),
+        millis_to_best,
+    })
+}
+
+/// Keeps the best path of each pheromone epoch (the colony's distinct best paths across
+/// reinitialisations): the current epoch's best replaces the last entry while the epoch
+/// lasts, and a new epoch starts a new entry.
+fn collect_epoch_best<K: Kernel>(
+    colony: &HostColonyOf<K>,
+    grid: &HostGrid,
+    epochs: &mut Vec<Vec<u8>>,
+) {
+    let Some(e) = colony.epoch_best(grid) else {
+        return;
+    };
+    let epoch = colony.restarts() as usize;
+    if epochs.len() <= epoch {
+        epochs.push(e.moves.to_vec());
+    } else if let Some(last) = epochs.last_mut() {
+        last.clear();
+        last.extend_from_slice(e.moves);
+    }
 }
 
 /// The configuration `method` runs with for a scene file: the file's improved settings

@@ -129,6 +129,48 @@ fn bench_json_has_the_spec_keys() {
     }
 }
 
+/// `bench` reports iterations run and time to best; the robust preset's stopping rule ends
+/// runs early (its best is found at once on the paper scene), and `--stop-after 0` runs them
+/// to the end with the same lengths.
+#[test]
+fn bench_reports_convergence_and_the_stopping_rule_stops() {
+    let scene = paper();
+    let scene = scene.to_str().unwrap();
+    let bench = |extra: &[&str]| {
+        let mut args = vec![
+            "bench", scene, "--runs", "3", "--preset", "robust", "--json",
+        ];
+        args.extend_from_slice(extra);
+        let out = run(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        json_of(&out)
+    };
+    let stop = bench(&[]);
+    let full = bench(&["--stop-after", "0"]);
+    let c = &stop["convergence"]["improved"];
+    let (its, found) = (
+        c["mean_iterations"].as_f64().unwrap(),
+        c["mean_best_iteration"].as_f64().unwrap(),
+    );
+    assert_eq!(
+        its,
+        found + 61.0,
+        "the stop comes 60 iterations after the best"
+    );
+    assert!(c["mean_time_to_best_ms"].as_f64().unwrap() > 0.0);
+    assert!(c["mean_restarts"].as_f64().unwrap() >= 1.0);
+    assert_eq!(full["convergence"]["improved"]["mean_iterations"], 100.0);
+    assert_eq!(full["convergence"]["classic"]["mean_iterations"], 100.0);
+    assert_eq!(
+        stop["algorithms"]["improved"]["mean"],
+        full["algorithms"]["improved"]["mean"]
+    );
+}
+
 /// The paper scene with one line replaced (or removed when `to` is empty).
 fn variant(from: &str, to: &str) -> tempfile::NamedTempFile {
     let text = std::fs::read_to_string(paper()).unwrap();

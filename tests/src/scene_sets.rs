@@ -16,7 +16,7 @@
 //! (else every planner returns the same line) and the goal is reachable on its grid; a
 //! refused draw is redrawn from the next attempt's seed, so a scene is a pure function of
 //! (family, seed). The sets are [`TUNING`] and [`HELD_OUT`]: different seeds; the held-out
-//! scenes are for judging only.
+//! scenes are for judging only ([`FIRST_HELD_OUT`] is a retired judge).
 
 use crate::RawScene;
 use crate::bridge;
@@ -58,6 +58,10 @@ impl Family {
 pub const TUNING: std::ops::RangeInclusive<u64> = 1..=48;
 /// Seeds of the held-out set, per family: never tuned on, only judged.
 pub const HELD_OUT: std::ops::RangeInclusive<u64> = 2001..=2010;
+/// The first held-out set: looked at once while the mechanisms were being chosen (its
+/// field-1008 showed a failure the then 16-seed tuning set lacked), so it was retired as a
+/// judge and [`TUNING`] grew. Kept so that its figures can be reproduced.
+pub const FIRST_HELD_OUT: std::ops::RangeInclusive<u64> = 1001..=1010;
 
 /// Attempts before a seed gives up (never reached by the committed sets).
 const ATTEMPTS: u64 = 1000;

@@ -275,6 +275,21 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         self.state == State::Done
     }
 
+    /// The best path since the last pheromone (re)initialisation, the one the global update
+    /// reinforces (none right after a reinitialisation). Across reinitialisations these are
+    /// the colony's distinct best paths, for post-processing such as smoothing.
+    pub fn epoch_best<const L: usize, const W: usize>(
+        &self,
+        grid: &Grid<P, L, W>,
+    ) -> Option<Best<'_>> {
+        let moves = self.epoch_moves.get(..self.moves).unwrap_or(&[]);
+        self.has_epoch.then(|| Best {
+            moves,
+            length: exact_length(grid, moves),
+            iteration: self.epoch_iter,
+        })
+    }
+
     /// Pheromone reinitialisations so far in this run ([`ColonyConfig::restart_after`]).
     pub fn restarts(&self) -> u32 {
         self.restarts

@@ -5,6 +5,7 @@
 
 use super::ColonyFlags;
 use crate::cli::CommonFlags;
+use crate::convergence::Convergence;
 use crate::error::CliError;
 use crate::files::{self, Outputs};
 use crate::limits;
@@ -50,6 +51,7 @@ struct RunFigures {
     millis: f64,
     smoothed: f64,
     smooth_millis: f64,
+    convergence: Convergence,
 }
 
 /// The two colonies' entries of a JSON object, in SPEC order.
@@ -86,6 +88,8 @@ pub struct BenchReport {
     pub threads: usize,
     /// Smoothed lengths beside the grid lengths.
     pub smoothed: SmoothedBench,
+    /// Iterations run, when each run found its best, reinitialisations (issue 19).
+    pub convergence: Colonies<Convergence>,
     /// Grid points and live points, for the text.
     #[serde(skip)]
     pub points: (u32, u32),
@@ -162,11 +166,14 @@ pub fn run(a: &BenchArgs) -> Result<Finished<BenchReport>, CliError> {
     let bar = a.common.mode().progress(2 * a.runs, "runs");
     let mut grid = Vec::new();
     let mut smoothed = Vec::new();
+    let mut convergence = Vec::new();
     for method in [Algorithm::Improved, Algorithm::Classic] {
         let figures = batch(&p, method, a, &bar)?;
         let runs: Vec<(f64, f64)> = figures.iter().map(|f| (f.length, f.millis)).collect();
         let no_runs = || CliError::internal("no runs");
         grid.push(Summary::of(&runs, optimal.length).ok_or_else(no_runs)?);
+        let c = Convergence::mean(figures.iter().map(|f| f.convergence));
+        convergence.push(c.ok_or_else(no_runs)?);
         let smooth: Vec<(f64, f64)> = figures
             .iter()
             .map(|f| (f.smoothed, f.smooth_millis))
@@ -213,6 +220,10 @@ pub fn run(a: &BenchArgs) -> Result<Finished<BenchReport>, CliError> {
         preset: p.file.preset.name(),
         heuristic: p.heuristic.name(),
         threads: rayon::current_num_threads(),
+        convergence: Colonies {
+            improved: convergence[0],
+            classic: convergence[1],
+        },
         smoothed: SmoothedBench {
             candidates: crate::planner::SMOOTH_CANDIDATES,
             algorithms: SmoothedAlgorithms {
@@ -299,6 +310,11 @@ impl Report for BenchReport {
             "{:<10} {:>9.4} {:>9} {:>9} {:>8} {:>9.3} {:>9.3}",
             "optimum", o.length, "-", "-", "-", o.smooth_ms, o.total_ms
         );
+        let _ = writeln!(t, "\n{}\n{}", Convergence::TITLE, Convergence::HEADER);
+        let c = &self.convergence;
+        for (name, c) in [("improved", &c.improved), ("classic", &c.classic)] {
+            let _ = writeln!(t, "{}", c.row(name));
+        }
         t
     }
 }
@@ -342,6 +358,7 @@ fn batch(
                 millis: o.millis,
                 smoothed: s.length,
                 smooth_millis: s.millis,
+                convergence: Convergence::of_run(&o),
             });
             bar.inc(1);
             out

@@ -61,6 +61,8 @@ enum SetChoice {
     Tuning,
     /// Seeds kept for judging.
     HeldOut,
+    /// The first held-out seeds, looked at once while choosing the mechanisms (retired).
+    FirstHeldOut,
 }
 
 impl Pick {
@@ -68,6 +70,7 @@ impl Pick {
         let seeds = match self.set {
             SetChoice::Tuning => scene_sets::TUNING,
             SetChoice::HeldOut => scene_sets::HELD_OUT,
+            SetChoice::FirstHeldOut => scene_sets::FIRST_HELD_OUT,
         };
         let family = match &self.family {
             Some(f) => Some(Family::parse(f).ok_or(format!("unknown family {f}"))?),
