@@ -301,8 +301,10 @@ pub fn path_is_valid(p: &Prepared, o: &Outcome) -> bool {
     ends && steps && free && clear && coords.len() == frame.dims()[0] as usize
 }
 
-/// How many distinct candidate paths `--smooth` smooths (the shortest by grid length).
-pub const SMOOTH_CANDIDATES: usize = 4;
+/// How many distinct candidate paths `--smooth` smooths (the shortest by grid length): a
+/// colony's best, its epochs' bests and its last ants; for the optimum, the best paths of
+/// the grid's distinct corridors.
+pub const SMOOTH_CANDIDATES: usize = 8;
 
 /// A smoothed path (`plan --smooth`, `bench`).
 #[derive(Clone, Debug, PartialEq)]
@@ -319,11 +321,13 @@ pub struct SmoothOutcome {
     pub millis: f64,
 }
 
-/// Runs `req`, then smooths its result (SPEC §7 `--smooth`): for a colony the
-/// [`SMOOTH_CANDIDATES`] shortest distinct paths among its best path and the last
-/// iteration's ants, for the optimum its path; the shortest smoothed path is kept.
+/// Runs `req`, then smooths its result (SPEC §7 `--smooth`) from several corridors: for a
+/// colony the [`SMOOTH_CANDIDATES`] shortest distinct paths among its best path, its epochs'
+/// bests and the last iteration's ants, for the optimum the best paths of up to
+/// [`SMOOTH_CANDIDATES`] distinct corridors of the grid (the first is the optimum itself).
+/// Each is screened with [`SMOOTH_SCREEN_ROUNDS`] rounds; the shortest is smoothed on and kept.
 pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutcome), CliError> {
-    use spacearm_core::smooth::{SmoothConfig, smooth, smooth_best_of};
+    use spacearm_core::smooth::{SmoothConfig, smooth, smooth_screened};
     let mut population = Vec::new();
     let out = run_inner(p, req, Some(&mut population))?;
     let t = Instant::now();
@@ -332,9 +336,22 @@ pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutco
         CliError::internal(format!("smoothing failed: {e}"))
     };
     let (smoothed, rank, candidates) = if population.is_empty() {
-        let s: spacearm_core::smooth::Smoothed<SMOOTH_WAYPOINTS> =
-            smooth(&p.file.scene, &out.world, &config).map_err(bad)?;
-        (s, 0, 1)
+        let corridors = dp_corridors(p)?;
+        if corridors.is_empty() {
+            let s: spacearm_core::smooth::Smoothed<SMOOTH_WAYPOINTS> =
+                smooth(&p.file.scene, &out.world, &config).map_err(bad)?;
+            (s, 0, 1)
+        } else {
+            let (s, rank) = smooth_screened::<_, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CANDIDATES>(
+                &p.file.scene,
+                &p.grid,
+                corridors.iter().map(|c| c.as_slice()),
+                &config,
+                SMOOTH_SCREEN_ROUNDS,
+            )
+            .map_err(bad)?;
+            (s, rank, corridors.len())
+        }
     } else {
         let mut distinct: Vec<&[u8]> = Vec::new();
         for m in &population {
@@ -342,11 +359,12 @@ pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutco
                 distinct.push(m);
             }
         }
-        let (s, rank) = smooth_best_of::<_, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CANDIDATES>(
+        let (s, rank) = smooth_screened::<_, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CANDIDATES>(
             &p.file.scene,
             &p.grid,
             population.iter().map(Vec::as_slice),
             &config,
+            SMOOTH_SCREEN_ROUNDS,
         )
         .map_err(bad)?;
         (s, rank, distinct.len().min(SMOOTH_CANDIDATES))
@@ -362,6 +380,25 @@ pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutco
             millis,
         },
     ))
+}
+
+/// Rounds every candidate is smoothed with before the shortest is smoothed on to the full
+/// count (`smooth_screened`): on 20 random tuning scenes 4 picked the same candidates as 32.
+pub const SMOOTH_SCREEN_ROUNDS: u8 = 4;
+
+/// The best paths of up to [`SMOOTH_CANDIDATES`] distinct corridors of the grid, shortest first
+/// (the first is the grid optimum): [`spacearm_core::optimum::Corridors`].
+fn dp_corridors(p: &Prepared) -> Result<Vec<Vec<u8>>, CliError> {
+    use spacearm_core::optimum::{CorridorConfig, Corridors};
+    let mut dp = Box::new(HostOptimum::new());
+    let mut fw = Box::new(Corridors::new());
+    let swept = fw
+        .sweep(&mut dp, &p.grid)
+        .map_err(|e| CliError::input(format!("{}: {e}", p.file.path.display())))?;
+    let kept = swept.distinct::<SMOOTH_CANDIDATES, { spacearm_core::reference::HOST_MOVES }>(
+        &CorridorConfig::new(),
+    );
+    Ok(kept.iter().map(|m| m.to_vec()).collect())
 }
 
 /// Waypoint capacity of a smoothed path on the host (the host grid's longest path).

@@ -565,6 +565,44 @@ impl Checker {
         Ok(ambiguous)
     }
 
+    /// Checks an off-grid waypoint path (a smoothed path): it starts at the start, ends at the
+    /// goal, every waypoint is inside the bounds and every segment is clearly free (a smoothed
+    /// path keeps a margin far above `eps`, so no touch is accepted); `reported_len` is its
+    /// length. Returns the index of the first bad segment or point as a fault.
+    pub fn check_polyline(&self, pts: &[P3], reported_len: f64) -> Result<(), PathFault> {
+        if pts.len() < 2 {
+            return Err(PathFault::PointCount {
+                got: pts.len(),
+                want: 2,
+            });
+        }
+        if dist(pts[0], self.scene.start) > self.tol {
+            return Err(PathFault::NotAtStart);
+        }
+        if dist(pts[pts.len() - 1], self.scene.goal) > self.tol {
+            return Err(PathFault::NotAtGoal);
+        }
+        if let Some(i) = pts.iter().position(|p| !self.in_bounds(*p)) {
+            return Err(PathFault::OutOfBounds(i));
+        }
+        let mut total = 0.0;
+        for (i, w) in pts.windows(2).enumerate() {
+            if let (v, o) = self.segment(w[0], w[1])
+                && v != Verdict::Clear
+            {
+                return Err(PathFault::Collision(i, o.unwrap_or(usize::MAX)));
+            }
+            total += dist(w[0], w[1]);
+        }
+        if (total - reported_len).abs() > 1e-9 * total.max(1.0) {
+            return Err(PathFault::Length {
+                reported: reported_len,
+                actual: total,
+            });
+        }
+        Ok(())
+    }
+
     /// Rows (or columns, `axis` = 1 or 2) of the lattice that can hold in-bounds points.
     fn span(&self, axis: usize) -> (i64, i64) {
         match self.scene.axis {

@@ -130,3 +130,35 @@ fn colony_paths_on_random_scenes_pass_the_checker() {
         }
     }
 }
+
+/// The smoothed paths of the optimum's corridors and of a robust colony run on each of those
+/// scenes pass the independent checker as off-grid paths (every segment clearly free, inside
+/// the bounds, start to goal) and are not longer than the grid path they came from.
+#[test]
+fn smoothed_paths_on_random_scenes_pass_the_checker() {
+    // Debug builds move the host-sized scratch (about 0.6 MB each) through the stack.
+    spacearm_tests::on_big_stacks(smoothed_paths_pass).unwrap();
+}
+
+fn smoothed_paths_pass() {
+    use host_sim::planner::{HeuristicChoice, Method, Prepared, Request, run_smoothed};
+    for g in held_out() {
+        let file = SceneFile::parse(Path::new("generated.toml"), scenes::to_toml(g)).unwrap();
+        let p = Prepared::new(file, HeuristicChoice::Detour).unwrap();
+        let checker = Checker::new(&g.raw).unwrap();
+        for method in [Method::Optimal, Method::Improved] {
+            let req = Request {
+                method,
+                config: ColonyConfig::improved(Preset::Robust),
+                kernel: Default::default(),
+                seed: 1,
+            };
+            let (out, s) = run_smoothed(&p, &req).unwrap();
+            checker
+                .check_polyline(&s.world, s.length)
+                .unwrap_or_else(|f| panic!("{} {method:?}: {f:?}", g.name));
+            assert!(s.length <= out.length, "{} {method:?}", g.name);
+            assert!(s.candidates >= 1 && s.rank < s.candidates, "{}", g.name);
+        }
+    }
+}

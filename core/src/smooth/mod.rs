@@ -53,7 +53,7 @@ mod population;
 mod relax;
 mod shortcut;
 
-pub use population::{smooth_best_of, world_points};
+pub use population::{smooth_best_of, smooth_screened, world_points};
 
 use crate::geometry::{Vec3, vec3};
 use crate::scene::Scene;

@@ -97,3 +97,39 @@ pub fn smooth_best_of<
     }
     best.ok_or(first_err)
 }
+
+/// [`smooth_best_of`] with screening, for many candidates within the time of a few: every
+/// candidate (up to `K`, shortest grid length first) is smoothed with `screen` rounds only,
+/// and the shortest of those results is smoothed on with the remaining `config.rounds −
+/// screen` rounds (from where it stands: the smoother takes any valid path). Returns it with
+/// the rank of its input. With `screen >= config.rounds` this is [`smooth_best_of`].
+pub fn smooth_screened<
+    'm,
+    const O: usize,
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const N: usize,
+    const K: usize,
+>(
+    scene: &Scene<O>,
+    grid: &Grid<P, L, W>,
+    candidates: impl Iterator<Item = &'m [u8]>,
+    config: &SmoothConfig,
+    screen: u8,
+) -> Result<(Smoothed<N>, usize), SmoothError> {
+    let quick = SmoothConfig {
+        rounds: screen.min(config.rounds),
+        ..*config
+    };
+    let (best, rank) = smooth_best_of::<O, P, L, W, N, K>(scene, grid, candidates, &quick)?;
+    let rest = SmoothConfig {
+        rounds: config.rounds.saturating_sub(quick.rounds),
+        ..*config
+    };
+    if rest.rounds == 0 {
+        return Ok((best, rank));
+    }
+    let done = smooth::<O, N>(scene, best.points(), &rest)?;
+    Ok((done, rank))
+}

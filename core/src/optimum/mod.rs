@@ -6,6 +6,11 @@
 //! no recursion, no priority queue. It is the yardstick for every colony and a planner in
 //! its own right.
 
+mod corridors;
+
+pub use corridors::{CorridorConfig, Corridors, MAX_VIA};
+
+use crate::frame::Frame;
 use crate::grid::Grid;
 use crate::path::GridPath;
 use core::fmt;
@@ -59,8 +64,26 @@ impl<const L: usize> GridOptimum<L> {
     ) -> Result<GridPath<M>, OptimumError> {
         let frame = *grid.frame().ok_or(OptimumError::GridNotBuilt)?;
         let planes = frame.dims()[0];
+        self.sweep(grid, &frame);
+        let start = grid.start();
+        let Some(mut r) = grid.rank(start) else {
+            return Err(OptimumError::Unreachable);
+        };
+        let mut moves: Vec<u8, M> = Vec::new();
+        let mut at = start;
+        for _ in 1..planes {
+            let o = self.choice.get(r as usize).copied().unwrap_or(0);
+            moves.push(o).map_err(|_| OptimumError::PathTooLong)?;
+            at = grid.target(at, usize::from(o));
+            r = grid.rank(at).ok_or(OptimumError::Unreachable)?;
+        }
+        GridPath::from_moves(grid, &moves).ok_or(OptimumError::PathTooLong)
+    }
+
+    /// The backward sweep: the cost to the goal and the best move of every live point.
+    fn sweep<const P: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>, frame: &Frame) {
         let goal = grid.goal();
-        for i in (0..planes).rev() {
+        for i in (0..frame.dims()[0]).rev() {
             for g in frame.plane_range(i) {
                 let Some(r) = grid.rank(g) else { continue };
                 let (c, o) = if g == goal {
@@ -77,19 +100,6 @@ impl<const L: usize> GridOptimum<L> {
                 }
             }
         }
-        let start = grid.start();
-        let Some(mut r) = grid.rank(start) else {
-            return Err(OptimumError::Unreachable);
-        };
-        let mut moves: Vec<u8, M> = Vec::new();
-        let mut at = start;
-        for _ in 1..planes {
-            let o = self.choice.get(r as usize).copied().unwrap_or(0);
-            moves.push(o).map_err(|_| OptimumError::PathTooLong)?;
-            at = grid.target(at, usize::from(o));
-            r = grid.rank(at).ok_or(OptimumError::Unreachable)?;
-        }
-        GridPath::from_moves(grid, &moves).ok_or(OptimumError::PathTooLong)
     }
 
     /// Cheapest feasible move from live `g` (strictly smaller wins, so ties keep the lowest
