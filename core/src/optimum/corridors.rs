@@ -86,7 +86,13 @@ impl<const L: usize> Corridors<L> {
     ) -> Result<Swept<'a, P, L, W>, OptimumError> {
         let frame = *grid.frame().ok_or(OptimumError::GridNotBuilt)?;
         dp.sweep(grid, &frame);
-        self.from_start.iter_mut().for_each(|c| *c = f64::INFINITY);
+        // Only the live points' entries (ranks below the live count): a host-sized scratch
+        // is mostly never touched.
+        let live = grid.stats().live as usize;
+        self.from_start
+            .iter_mut()
+            .take(live)
+            .for_each(|c| *c = f64::INFINITY);
         let start = grid.rank(grid.start()).ok_or(OptimumError::Unreachable)?;
         if let Some(c) = self.from_start.get_mut(start as usize) {
             *c = 0.0;
