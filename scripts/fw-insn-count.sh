@@ -60,10 +60,11 @@ mapfile -t counts < <(sed -n 's/^insn_count: segment=[0-9]* count=\([0-9]*\)$/\1
 if [[ $calibrate == 0 ]]; then
     # Segments, as the image's MEASURED lines say: 0 load_scene of the ratio grid,
     # 1 full improved run preset=paper, 2 full improved run preset=tuned (detour grid),
-    # 3 load_scene of the detour grid.
-    [[ ${#counts[@]} -eq 4 ]] || { echo "expected 4 measured segments, got ${#counts[@]}" >&2; exit 1; }
-    what=(load_scene-ratio run-paper run-tuned load_scene-detour)
-    for i in 0 1 2 3; do
+    # 3 full improved run preset=robust (same grid; restarts, stopping rule),
+    # 4 load_scene of the detour grid.
+    [[ ${#counts[@]} -eq 5 ]] || { echo "expected 5 measured segments, got ${#counts[@]}" >&2; exit 1; }
+    what=(load_scene-ratio run-paper run-tuned run-robust load_scene-detour)
+    for i in 0 1 2 3 4; do
         echo "INSNS target=$FW_TARGET kernel=$kernel segment=$i what=${what[$i]} count=${counts[$i]}"
     done
 else

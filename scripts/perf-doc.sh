@@ -123,6 +123,7 @@ w("|---|---|---|---|---|")
 cols = [("thumbv7em-none-eabihf", "fixed"), ("thumbv7em-none-eabihf", "f32"),
         ("thumbv7m-none-eabi", "fixed"), ("thumbv7m-none-eabi", "f32")]
 for what, label in [("run-paper", "run, preset paper"), ("run-tuned", "run, preset tuned"),
+                    ("run-robust", "run, preset robust"),
                     ("load_scene-ratio", "load_scene, ratio grid"),
                     ("load_scene-detour", "load_scene, detour grid")]:
     w(f"| {label} | " + " | ".join(n(counts[(t, k, what)]) for t, k in cols) + " |")

@@ -141,12 +141,13 @@ fn smoothed_paths_on_random_scenes_pass_the_checker() {
 }
 
 fn smoothed_paths_pass() {
-    use host_sim::planner::{HeuristicChoice, Method, Prepared, Request, run_smoothed};
+    use host_sim::planner::{Prepared, Request, run_smoothed};
+    use spacearm_core::params::{Algorithm, Heuristic};
     for g in held_out() {
         let file = SceneFile::parse(Path::new("generated.toml"), scenes::to_toml(g)).unwrap();
-        let p = Prepared::new(file, HeuristicChoice::Detour).unwrap();
+        let p = Prepared::new(file, Heuristic::Detour).unwrap();
         let checker = Checker::new(&g.raw).unwrap();
-        for method in [Method::Optimal, Method::Improved] {
+        for method in [Algorithm::Optimal, Algorithm::Improved] {
             let req = Request {
                 method,
                 config: ColonyConfig::improved(Preset::Robust),

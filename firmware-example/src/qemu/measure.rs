@@ -38,11 +38,12 @@ pub extern "C" fn spacearm_mark_end() {
     MARK.store(core::hint::black_box(2), Ordering::SeqCst);
 }
 
-/// Four segments, in time order (the plugin numbers them so): 0 = `load_scene` of the paper
+/// Five segments, in time order (the plugin numbers them so): 0 = `load_scene` of the paper
 /// preset's grid (scene validation + ratio grid build), 1 = one full improved run (start +
 /// all iterations), preset `paper`, seed 1, on it; 2 = the same with preset `tuned` on its
-/// detour grid (loaded, unmeasured, between 1 and 2); 3 = `load_scene` of the detour grid,
-/// measured. Each run prints a `MEASURED` line with its hash and exact length; with
+/// detour grid (loaded, unmeasured, between 1 and 2); 3 = the same with preset `robust` (its
+/// pheromone reinitialisations and its stopping rule) on that grid; 4 = `load_scene` of the
+/// detour grid, measured. Each run prints a `MEASURED` line with its hash and exact length; with
 /// `reference` (the seed-1 results of an earlier unmeasured run in the same image) they
 /// must be equal bit for bit.
 pub fn measured_run<K: Kernel>(
@@ -59,7 +60,10 @@ pub fn measured_run<K: Kernel>(
         "MEASURED segment=0 what=load_scene heuristic={} (scene checks + grid build)",
         ratio.name()
     );
-    for (i, preset) in PRESETS.into_iter().enumerate() {
+    // The presets the images plan, then the robust preset (the host's default, with its
+    // stopping rule), measured only.
+    let measured = [PRESETS[0], PRESETS[1], Preset::Robust];
+    for (i, preset) in measured.into_iter().enumerate() {
         let heuristic = preset.heuristic();
         if check_grid(planner, heuristic).is_err() {
             load_paper_scene(planner, heuristic).map_err(FwError::Planner)?;
@@ -96,8 +100,10 @@ pub fn measured_run<K: Kernel>(
             points.len()
         );
         if let Some(r) = reference {
-            match r.get(i).copied().flatten() {
-                Some((h, l)) if h == hash && l.to_bits() == length.to_bits() => {}
+            // The robust run has no earlier run to compare with (the images plan `PRESETS`).
+            match r.get(i).copied() {
+                None => {}
+                Some(Some((h, l))) if h == hash && l.to_bits() == length.to_bits() => {}
                 _ => return Err(FwError::Nondeterministic),
             }
         }
@@ -109,7 +115,8 @@ pub fn measured_run<K: Kernel>(
     loaded.map_err(FwError::Planner)?;
     check_grid(planner, detour)?;
     hprintln!(
-        "MEASURED segment=3 what=load_scene heuristic={} (scene checks + grid build)",
+        "MEASURED segment={} what=load_scene heuristic={} (scene checks + grid build)",
+        measured.len() + 1,
         detour.name()
     );
     Ok(())
