@@ -96,6 +96,8 @@ mod tests {
         );
         assert!(PlanRequest::parse(&p[..LEN - 1]).is_err());
         p[PRESET.start] = 2;
+        assert_eq!(PlanRequest::parse(&p).map(|r| r.preset), Ok(Preset::Robust));
+        p[PRESET.start] = 3;
         assert_eq!(PlanRequest::parse(&p), Err(FrameError::BadPayload));
         p[PRESET.start] = 0;
         p[ALGORITHM.start] = 3;
