@@ -97,7 +97,7 @@ mod tests {
     #[test]
     fn scene_file_messages_list_the_names() {
         assert_eq!(expected::<MainAxis>(), r#""x" or "start-goal""#);
-        assert_eq!(expected::<Preset>(), r#""paper" or "tuned""#);
+        assert_eq!(expected::<Preset>(), r#""paper", "tuned" or "robust""#);
         assert_eq!(
             expected::<Algorithm>(),
             r#""improved", "classic" or "optimal""#

@@ -392,6 +392,19 @@ pub const SMOOTH_SCREEN_ROUNDS: u8 = 4;
 /// The best paths of up to [`SMOOTH_CORRIDORS`] distinct corridors of the grid, shortest first
 /// (the first is the grid optimum): [`spacearm_core::optimum::Corridors`].
 fn dp_corridors(p: &Prepared) -> Result<Vec<Vec<u8>>, CliError> {
+    // Both scratches (about 0.6 MB each) pass through the stack in a debug build: on a thread
+    // of its own with room for them, whatever the caller's stack (a test's is 2 MB).
+    std::thread::scope(|s| {
+        std::thread::Builder::new()
+            .stack_size(32 << 20)
+            .spawn_scoped(s, || corridors_on_this_thread(p))
+            .map_err(|e| CliError::internal(format!("cannot start the corridor search: {e}")))?
+            .join()
+            .map_err(|_| CliError::internal("the corridor search failed"))?
+    })
+}
+
+fn corridors_on_this_thread(p: &Prepared) -> Result<Vec<Vec<u8>>, CliError> {
     use spacearm_core::optimum::{CorridorConfig, Corridors};
     let mut dp = Box::new(HostOptimum::new());
     let mut fw = Box::new(Corridors::new());

@@ -13,7 +13,7 @@
 //!   default configuration. When host-sim's best-of-4 came from rank 0 (that same path), its
 //!   `smoothed_length` must match too. The smoothed length never exceeds the grid length.
 //! - `bench` and `f32-reference` print one `MEASURED` line per measured run (seed 1, each
-//!   preset): hash and length must be host-sim's.
+//!   preset, robust included): hash and length must be host-sim's.
 //! - Every image's result lines (`PLAN`, `SMOOTH`, `MEASURED`, `LOOP`, `DONE`) must equal its
 //!   checked-in expected output, `firmware-example/expected/<image>.txt`, on both targets: so
 //!   the expected files are themselves checked against host-sim here, and
@@ -33,8 +33,8 @@ use spacearm_tests::qemu::{
 
 /// Image, its `kernel=`, its PLAN lines (each followed by a SMOOTH line), its MEASURED runs.
 const IMAGES: [(&str, &str, usize, usize); 3] = [
-    ("f32-reference", "f32", 6, 2),
-    ("bench", "fixed", 0, 2),
+    ("f32-reference", "f32", 6, 3),
+    ("bench", "fixed", 0, 3),
     ("scenario", "fixed", 6, 0),
 ];
 
@@ -197,7 +197,7 @@ fn firmware_results_match_host_sim_and_the_expected_output_on_both_targets() {
         }
     }
     assert_eq!(plans, 2 * 12);
-    assert_eq!(measured, 2 * 4);
+    assert_eq!(measured, 2 * 6);
     eprintln!(
         "firmware_qemu: {plans} PLAN and SMOOTH lines ({rank0} SMOOTH also equal to host-sim \
          --smooth, rank 0) and {measured} measured runs match the host in {:.1} s",
