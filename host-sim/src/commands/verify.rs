@@ -125,10 +125,10 @@ pub fn run(a: &VerifyArgs) -> Result<Finished<VerifyReport>, CliError> {
     }
     let entries = entries(a)?;
     let per_scene: usize = PRESETS.iter().map(|&p| cases(p, a.seeds).len()).sum();
-    let bar = a.common.mode().progress(
-        entries.len() as u64 * 2 * per_scene as u64,
-        "runs",
-    );
+    let bar = a
+        .common
+        .mode()
+        .progress(entries.len() as u64 * 2 * per_scene as u64, "runs");
     let mut scenes = Vec::new();
     let mut files = Outputs::new();
     for e in &entries {

@@ -131,22 +131,23 @@ fn run(cli: Cli) -> Result<(), String> {
 fn print_colony(results: &[SceneResult], overrides: &[String], markdown: bool) {
     if markdown {
         println!(
-            "| scene | grid optimum | mean | mean / optimum | worst / optimum | optimal | best found at (mean iteration) |"
+            "| scene | grid optimum | mean | mean / optimum | worst / optimum | optimal | best found at (mean iteration) | iterations run |"
         );
-        println!("|---|---|---|---|---|---|---|");
+        println!("|---|---|---|---|---|---|---|---|");
     }
     for r in results {
         let n = r.runs.len();
         if markdown {
             println!(
-                "| {} | {:.4} | {:.4} | {:.4} | {:.4} | {}/{n} | {:.1} |",
+                "| {} | {:.4} | {:.4} | {:.5} | {:.5} | {}/{n} | {:.1} | {:.1} |",
                 r.name,
                 r.optimum,
-                r.mean_ratio() * r.optimum,
+                r.mean_of(|x| x.length),
                 r.mean_ratio(),
                 r.worst_ratio(),
                 r.optimal_runs(),
-                r.mean_of(|x| f64::from(x.found_at))
+                r.mean_of(|x| f64::from(x.found_at)),
+                r.mean_of(|x| f64::from(x.iterations)),
             );
         } else {
             println!(
