@@ -103,11 +103,12 @@ fn fewer_seeds_than_the_goldens_check_what_ran() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    // Per grid: 1 optimum + 2 kernels x 2 colonies x seeds; two grids. Blessed with 2 seeds:
-    // 18 lines, of which seed 2's (8 lines) are not checked by --seeds 1.
-    assert_eq!(v["scenes"][0]["runs"], 10);
-    assert_eq!(v["scenes"][0]["unchecked"], 8);
-    assert_eq!(blessed.lines().filter(|l| !l.starts_with('#')).count(), 18);
+    // Per grid: 1 optimum + 2 kernels x 2 colonies x seeds; two grids; then the robust
+    // preset's 2 kernels x seeds on tuned's grid. Blessed with 2 seeds: 22 lines, of which
+    // seed 2's (10 lines) are not checked by --seeds 1.
+    assert_eq!(v["scenes"][0]["runs"], 12);
+    assert_eq!(v["scenes"][0]["unchecked"], 10);
+    assert_eq!(blessed.lines().filter(|l| !l.starts_with('#')).count(), 22);
     // More seeds than blessed: a missing line, exit 1.
     let out = verify("3", &[]);
     assert_eq!(out.status.code(), Some(1));
@@ -134,13 +135,13 @@ fn malformed_golden_files_are_refused_with_their_line() {
     let good = std::fs::read_to_string(&file).unwrap();
     let first = good.lines().nth(1).unwrap().to_string();
     for (text, code, needle) in [
-        (format!("{good}junk\n"), 2, ":12: not a golden line"),
-        (format!("{good}{first}\n"), 2, ":12: a second golden line"),
+        (format!("{good}junk\n"), 2, ":14: not a golden line"),
+        (format!("{good}{first}\n"), 2, ":14: a second golden line"),
         // A well-formed line of seed 1 that no run produces (a method that does not exist).
         (
             format!("{good}ratio foo fixed - 1 1.0e1 0000000000000000\n"),
             1,
-            ":12: golden line `ratio foo fixed - 1` matches no run",
+            ":14: golden line `ratio foo fixed - 1` matches no run",
         ),
         (good.replacen(&first, "", 1), 1, "missing golden line"),
         (
