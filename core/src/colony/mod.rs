@@ -327,10 +327,13 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         if self.has_epoch && !shorter(self.epoch_len) {
             return;
         }
-        let Some(src) = self.paths.get(a).and_then(|p| p.get(..self.moves)) else {
+        // One length for every slice below, so that the copies provably cannot mismatch
+        // (`scripts/panic-check.sh`).
+        let n = self.moves;
+        let Some(src) = self.paths.get(a).and_then(|p| p.get(..n)) else {
             return;
         };
-        if let Some(dst) = self.epoch_moves.get_mut(..self.moves) {
+        if let Some(dst) = self.epoch_moves.get_mut(..n) {
             dst.copy_from_slice(src);
         }
         self.epoch_len = len;
@@ -339,7 +342,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         if self.has_best && !shorter(self.best_len) {
             return;
         }
-        let Some(dst) = self.best_moves.get_mut(..self.moves) else {
+        let Some(dst) = self.best_moves.get_mut(..n) else {
             return;
         };
         dst.copy_from_slice(src);
