@@ -144,7 +144,7 @@ fn smoothed_paths_pass() {
     use host_sim::planner::{Prepared, Request, run_smoothed};
     use spacearm_core::params::{Algorithm, Heuristic};
     for g in held_out() {
-        let file = SceneFile::parse(Path::new("generated.toml"), scenes::to_toml(g)).unwrap();
+        let file = SceneFile::parse(Path::new("generated.toml"), scene_sets::to_toml(g)).unwrap();
         let p = Prepared::new(file, Heuristic::Detour).unwrap();
         let checker = Checker::new(&g.raw).unwrap();
         for method in [Algorithm::Optimal, Algorithm::Improved] {
