@@ -114,7 +114,8 @@ w("Counts are guest instructions between the firmware's markers, counted by the 
 w("plugin `tools/qemu-insn-plugin` (exact and repeatable; see `firmware-example/README.md`,")
 w("Instruction counting, for the calibration). Segments: `load_scene` = scene checks and grid")
 w("build; `run` = one full improved colony run (start + 100 iterations × 20 ants) of the paper")
-w("scene, seed 1, preset `paper` on its ratio grid or `tuned` on its detour grid.")
+w("scene, seed 1, preset `paper` on its ratio grid or `tuned` on its detour grid; `robust`")
+w("(tuned with issue 19's reinitialisation and stopping rule) stops after 61 iterations (f32: 62).")
 w("")
 w("## Measured segments (`scripts/fw-insn-count.sh <target> [--f32]`)")
 w("")
@@ -123,6 +124,7 @@ w("|---|---|---|---|---|")
 cols = [("thumbv7em-none-eabihf", "fixed"), ("thumbv7em-none-eabihf", "f32"),
         ("thumbv7m-none-eabi", "fixed"), ("thumbv7m-none-eabi", "f32")]
 for what, label in [("run-paper", "run, preset paper"), ("run-tuned", "run, preset tuned"),
+                    ("run-robust", "run, preset robust"),
                     ("load_scene-ratio", "load_scene, ratio grid"),
                     ("load_scene-detour", "load_scene, detour grid")]:
     w(f"| {label} | " + " | ".join(n(counts[(t, k, what)]) for t, k in cols) + " |")
