@@ -12,24 +12,28 @@
 //!
 //! ### The planner, bottom up
 //!
-//! 1. [`params`] and [`geometry`], the leaves. `params`: the numbers of a scene
+//! 1. [`params`], [`geometry`] and [`law`], the leaves. `params`: the numbers of a scene
 //!    ([`params::SceneParams`]), the limits ([`params::MAX_OBSTACLES`], [`params::MAX_OFFSETS`])
 //!    and the one definition of every named choice (heuristic, algorithm, preset, objective,
 //!    kernel, main axis) with its name and wire code. `geometry`: convex obstacles as face
 //!    planes, clearance inflation, the exact closed segment-versus-polyhedron test, in `f64`.
+//!    `law`: the quintic rest-to-rest time law of SPEC §8 (also the tracker's).
 //! 2. [`frame`]: grid coordinates ↔ world points, for planes along `x` or along S→G.
 //! 3. [`scene`]: bounds, spacing, window, clearance, start, goal and obstacles, validated
 //!    once by [`scene::Scene::new_checked`].
 //! 4. [`grid`]: the static grid built once per scene: live points, move masks, heuristic
 //!    tables. After this layer no geometry, floating point or square root is needed.
 //! 5. [`path`]: grid paths, their exact lengths and the stable hash printed by every tool.
-//! 6. [`colony`] and [`optimum`], the planners. `colony`: the improved ant colony (SPEC §3)
+//! 6. [`motion`]: moving obstacles (SPEC §8): the bucket timing of a plan's moves, timed
+//!    plans, obstacles' true tracks, and the conservative swept test of a move or a hold
+//!    against the obstacles' predicted motion (the `Dynamic` hook of the planners).
+//! 7. [`colony`] and [`optimum`], the planners. `colony`: the improved ant colony (SPEC §3)
 //!    and the classic Ant System (SPEC §4), each in fixed point (the flight kernel) and in
 //!    `f32` (the reference), step-wise or run to completion. `optimum`: the exact grid optimum
 //!    by dynamic programming over the planes.
-//! 7. [`smooth`]: path post-processing off the grid: shortcutting and continuous relaxation
+//! 8. [`smooth`]: path post-processing off the grid: shortcutting and continuous relaxation
 //!    of a valid path into a shorter one, valid under the same exact segment test.
-//! 8. [`mod@reference`]: the paper scene and the capacity presets (`SmallGrid`, `HostGrid`, …).
+//! 9. [`mod@reference`]: the paper scene and the capacity presets (`SmallGrid`, `HostGrid`, …).
 //!
 //! ### The arm, bottom up (it may use the planner's leaves, nothing else of it)
 //!
@@ -77,6 +81,8 @@ pub mod frame;
 pub mod geometry;
 pub mod grid;
 pub mod kinematics;
+pub mod law;
+pub mod motion;
 pub mod optimum;
 pub mod params;
 pub mod path;

@@ -10,9 +10,7 @@ use nalgebra::{RealField, Vector3};
 
 use super::{TrackError, to_f64};
 use crate::kinematics::c;
-
-/// Peak of `ds/dτ` for the quintic law.
-const PEAK: f64 = 1.875;
+use crate::law::{PEAK, quintic, quintic_rate};
 
 /// One straight segment with its time law.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,9 +73,7 @@ impl<T: RealField + Copy> Segment<T> {
 
     /// Reference position at time `t` after the segment's start.
     pub fn position(&self, t: T) -> Vector3<T> {
-        let u = self.tau(t);
-        let s = u * u * u * (c::<T>(10.0) + u * (c::<T>(-15.0) + u * c::<T>(6.0)));
-        self.from + (self.to - self.from) * s
+        self.from + (self.to - self.from) * quintic(self.tau(t))
     }
 
     /// Reference velocity at time `t` after the segment's start.
@@ -85,10 +81,7 @@ impl<T: RealField + Copy> Segment<T> {
         if self.duration <= T::zero() {
             return Vector3::zeros();
         }
-        let u = self.tau(t);
-        let one_minus = T::one() - u;
-        let ds = c::<T>(30.0) * u * u * one_minus * one_minus;
-        (self.to - self.from) * (ds / self.duration)
+        (self.to - self.from) * (quintic_rate(self.tau(t)) / self.duration)
     }
 
     /// Control periods of length `dt` needed to reach the end: `ceil(T/dt)`, saturated at

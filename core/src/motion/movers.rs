@@ -1,0 +1,419 @@
+//! The moving obstacles as the planner sees them: each one's inflated solid at its place of
+//! `t = 0`, and from the latest update its place and velocity at the update's time, from
+//! which it is predicted to translate at that velocity ([`Movers::predict`]).
+//!
+//! [`Movers`] is the [`Dynamic`] test the timed colony and the time-expanded optimum use.
+//! Per decision it first compares one box (the decision's point and window, over the time of
+//! its longest move) with each obstacle's swept box; only an obstacle that box meets is
+//! tested per candidate, by its own box first and then exactly (`sweep`), slice by slice of
+//! the quintic law.
+
+use super::sweep::{Rect, rect_hits};
+use super::{Dynamic, MotionError, Timing};
+use crate::geometry::{Aabb, ConvexPolyhedron, Plane, Vec3};
+use crate::grid::Grid;
+use crate::law;
+use heapless::Vec;
+
+/// Time slices of a move for the exact test: the progress of the quintic law at `τ = k/4`.
+pub(super) const SLICE_S: [f64; 5] = [0.0, 0.103_515_625, 0.5, 0.896_484_375, 1.0];
+
+/// One moving obstacle's inflated solid at its place of `t = 0`, with at most `F` faces.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shape<const F: usize> {
+    faces: Vec<Plane, F>,
+    bounds: Aabb,
+}
+
+impl<const F: usize> Shape<F> {
+    /// The faces and bounds of an inflated solid (`Obstacle::inflated`).
+    pub fn of(solid: &ConvexPolyhedron) -> Result<Self, MotionError> {
+        let mut faces = Vec::new();
+        for f in solid.faces() {
+            faces.push(*f).map_err(|_| MotionError::TooManyFaces)?;
+        }
+        Ok(Shape {
+            faces,
+            bounds: *solid.bounds(),
+        })
+    }
+
+    /// The face planes.
+    pub fn faces(&self) -> &[Plane] {
+        &self.faces
+    }
+
+    /// Closed containment of `p` after a translation by `shift`.
+    pub fn contains(&self, p: &Vec3, shift: &Vec3) -> bool {
+        let q = p - shift;
+        self.faces.iter().all(|f| f.signed_distance(&q) <= 0.0)
+    }
+}
+
+/// What an update says of one moving obstacle: where it is (its displacement from its place
+/// of `t = 0`) and how fast it moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MoverState {
+    /// Displacement from the place of `t = 0` at the update's time.
+    pub shift: [f64; 3],
+    /// Velocity (scene units per second).
+    pub velocity: [f64; 3],
+}
+
+impl MoverState {
+    /// At its place of `t = 0`, standing still.
+    pub const STILL: MoverState = MoverState {
+        shift: [0.0; 3],
+        velocity: [0.0; 3],
+    };
+}
+
+/// Up to `M` moving obstacles of up to `F` faces each, with their predicted motion.
+#[derive(Clone, Debug)]
+pub struct Movers<const M: usize, const F: usize> {
+    shapes: Vec<Shape<F>, M>,
+    states: [MoverState; M],
+    t_ref: f64,
+    growth: f64,
+    guard_before: u32,
+    timing: Timing,
+    axes: [Vec3; 3],
+    reach: Aabb,
+    generation: Option<u32>,
+}
+
+impl<const M: usize, const F: usize> Movers<M, F> {
+    /// None, unbound; `const` so it can be a `static`.
+    pub const fn new() -> Self {
+        Movers {
+            shapes: Vec::new(),
+            states: [MoverState::STILL; M],
+            t_ref: 0.0,
+            growth: 0.0,
+            guard_before: 0,
+            timing: Timing::new(),
+            axes: [Vec3::new(0.0, 0.0, 0.0); 3],
+            reach: Aabb::empty(),
+            generation: None,
+        }
+    }
+
+    /// Binds to a built grid: the timing of its moves at `speed` and the box of its window's
+    /// moves. Shapes and predictions are kept.
+    pub fn bind<const P: usize, const L: usize, const W: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+        speed: f64,
+    ) -> Result<(), MotionError> {
+        self.generation = None;
+        let frame = grid.frame().ok_or(MotionError::NotBound)?;
+        let h = frame.step();
+        self.timing = Timing::of(grid.offsets(), h[0], speed)?;
+        let [e0, e1, e2] = frame.axes();
+        self.axes = [e0 * h[0], e1 * h[1], e2 * h[2]];
+        let mut reach = Aabb::empty();
+        for o in 0..grid.offsets().count() {
+            let (dj, dk) = grid.offsets().step(o);
+            reach.grow(&self.displacement(dj, dk));
+        }
+        let tol = Vec3::repeat(1e-9 * (1.0 + reach.extent()));
+        self.reach = Aabb {
+            min: reach.min.inf(&Vec3::zeros()) - tol,
+            max: reach.max.sup(&Vec3::zeros()) + tol,
+        };
+        self.generation = Some(grid.generation());
+        Ok(())
+    }
+
+    /// Removes every moving obstacle.
+    pub fn clear(&mut self) {
+        self.shapes.clear();
+    }
+
+    /// Adds a moving obstacle: its inflated solid at its place of `t = 0`, standing still
+    /// there until the next [`Movers::predict`].
+    pub fn push(&mut self, inflated: &ConvexPolyhedron) -> Result<(), MotionError> {
+        let shape = Shape::of(inflated)?;
+        let i = self.shapes.len();
+        self.shapes
+            .push(shape)
+            .map_err(|_| MotionError::TooManyMovers)?;
+        if let Some(s) = self.states.get_mut(i) {
+            *s = MoverState::STILL;
+        }
+        Ok(())
+    }
+
+    /// Number of moving obstacles.
+    pub fn len(&self) -> usize {
+        self.shapes.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.shapes.is_empty()
+    }
+
+    /// The shapes, in order.
+    pub fn shapes(&self) -> &[Shape<F>] {
+        &self.shapes
+    }
+
+    /// An update at time `t`: one state per moving obstacle, in order. From now on each is
+    /// predicted at `shift + velocity·(t' − t)` at time `t'`. Clears the guard.
+    pub fn predict(&mut self, t: f64, states: &[MoverState]) -> Result<(), MotionError> {
+        if states.len() != self.shapes.len() {
+            return Err(MotionError::StateCount);
+        }
+        if !t.is_finite() || t < 0.0 {
+            return Err(MotionError::BadTime);
+        }
+        if states.iter().any(|s| {
+            !(crate::geometry::is_finite3(&s.shift) && crate::geometry::is_finite3(&s.velocity))
+        }) {
+            return Err(MotionError::NonFiniteVelocity);
+        }
+        for (slot, s) in self.states.iter_mut().zip(states) {
+            *slot = *s;
+        }
+        self.t_ref = t;
+        self.growth = 0.0;
+        self.guard_before = 0;
+        Ok(())
+    }
+
+    /// The guard against surprises: units that start before bucket `before` are tested with
+    /// every solid grown by `growth·(t' − t)` at time `t'` (`t` the update's time), so that an
+    /// obstacle whose velocity changes by at most `growth` after the update still misses
+    /// them. Later units are replanned before they start.
+    pub fn guard(&mut self, growth: f64, before: u32) -> Result<(), MotionError> {
+        if !(growth.is_finite() && growth >= 0.0) {
+            return Err(MotionError::BadSurprise);
+        }
+        self.growth = growth;
+        self.guard_before = before;
+        Ok(())
+    }
+
+    /// The time of the latest update.
+    pub fn reference_time(&self) -> f64 {
+        self.t_ref
+    }
+
+    /// The latest update's states.
+    pub fn states(&self) -> &[MoverState] {
+        self.states.get(..self.shapes.len()).unwrap_or(&[])
+    }
+
+    /// Whether `p` is inside (or on) any moving obstacle at its predicted place at time `t`.
+    pub fn contains_at(&self, p: &Vec3, t: f64) -> bool {
+        self.shapes
+            .iter()
+            .zip(self.states.iter())
+            .any(|(s, st)| s.contains(p, &self.predicted_shift(st, t)))
+    }
+
+    fn predicted_shift(&self, st: &MoverState, t: f64) -> Vec3 {
+        crate::geometry::vec3(st.shift) + crate::geometry::vec3(st.velocity) * (t - self.t_ref)
+    }
+
+    fn displacement(&self, dj: i32, dk: i32) -> Vec3 {
+        self.axes[0] + self.axes[1] * f64::from(dj) + self.axes[2] * f64::from(dk)
+    }
+
+    fn bound_to<const P: usize, const L: usize, const W: usize>(&self, g: &Grid<P, L, W>) -> bool {
+        self.generation == Some(g.generation()) && g.frame().is_some()
+    }
+
+    /// Margin growth of a unit departing at bucket `k`.
+    fn growth_at(&self, k: u32) -> f64 {
+        if k < self.guard_before {
+            self.growth
+        } else {
+            0.0
+        }
+    }
+
+    /// Bit `i` set when obstacle `i`'s swept box over relative times `tau` meets the box of
+    /// `lo..hi` (world, before the obstacle's shift).
+    fn near(&self, lo: &Vec3, hi: &Vec3, tau: [f64; 2], growth: f64) -> u32 {
+        let mut bits = 0u32;
+        for (i, (s, st)) in self.shapes.iter().zip(self.states.iter()).enumerate() {
+            let w = crate::geometry::vec3(st.velocity);
+            let shift = crate::geometry::vec3(st.shift);
+            let (w0, w1) = (w * tau[0], w * tau[1]);
+            let m = Vec3::repeat(grown(growth, tau[1]));
+            let min = s.bounds.min + shift + w0.inf(&w1) - m;
+            let max = s.bounds.max + shift + w0.sup(&w1) + m;
+            let meets = lo.x <= max.x
+                && lo.y <= max.y
+                && lo.z <= max.z
+                && hi.x >= min.x
+                && hi.y >= min.y
+                && hi.z >= min.z;
+            bits |= u32::from(meets) << (i & 31);
+        }
+        bits
+    }
+
+    /// Whether `unit` touches an obstacle of `near`.
+    fn unit_hits(&self, near: u32, unit: &Unit) -> bool {
+        let (a, u) = (&unit.a, &unit.u);
+        let b = a + u;
+        let (lo, hi) = (a.inf(&b), a.sup(&b));
+        let bits = near & self.near(&lo, &hi, [unit.tau0, unit.tau_end], unit.growth);
+        for (i, (s, st)) in self.shapes.iter().zip(self.states.iter()).enumerate() {
+            if bits >> (i & 31) & 1 == 0 {
+                continue;
+            }
+            let w = crate::geometry::vec3(st.velocity);
+            let rel = a - crate::geometry::vec3(st.shift);
+            let whole = Rect {
+                s: [0.0, 1.0],
+                tau: [unit.tau0, unit.tau_end],
+            };
+            if !rect_hits(
+                &s.faces,
+                &w,
+                &rel,
+                u,
+                whole,
+                grown(unit.growth, unit.tau_end),
+            ) {
+                continue;
+            }
+            if unit.dur <= 0.0 {
+                return true; // at rest the whole rectangle is the exact set
+            }
+            let ends = SLICE_S.iter().zip(SLICE_S.iter().skip(1));
+            for (k, (&s0, &s1)) in ends.enumerate() {
+                let lo_t = unit.tau0 + unit.dur * (k as f64) * 0.25;
+                let hi_t = if k == 3 {
+                    unit.tau_end
+                } else {
+                    unit.tau0 + unit.dur * ((k + 1) as f64) * 0.25
+                };
+                let slice = Rect {
+                    s: [s0, s1],
+                    tau: [lo_t, hi_t],
+                };
+                if rect_hits(&s.faces, &w, &rel, u, slice, grown(unit.growth, hi_t)) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+/// One unit of a plan in relative time: a move from `a` to `a + u` departing at `tau0`,
+/// taking `dur`, then at rest until `tau_end` (a hold: `u = 0`, `dur = 0`).
+struct Unit {
+    a: Vec3,
+    u: Vec3,
+    tau0: f64,
+    dur: f64,
+    tau_end: f64,
+    growth: f64,
+}
+
+/// The guard's margin at relative time `tau` (never negative).
+#[inline]
+fn grown(growth: f64, tau: f64) -> f64 {
+    growth * tau.max(0.0)
+}
+
+impl<const M: usize, const F: usize> Default for Movers<M, F> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const M: usize, const F: usize> Dynamic for Movers<M, F> {
+    fn timing(&self) -> &Timing {
+        &self.timing
+    }
+
+    fn is_active(&self) -> bool {
+        !self.shapes.is_empty()
+    }
+
+    fn safe_moves<const P: usize, const L: usize, const W: usize>(
+        &self,
+        grid: &Grid<P, L, W>,
+        at: u32,
+        k: u32,
+        mask: u64,
+    ) -> u64 {
+        if self.shapes.is_empty() || mask == 0 {
+            return mask;
+        }
+        if !self.bound_to(grid) {
+            return 0;
+        }
+        let a = grid.world(at);
+        let t = &self.timing;
+        let growth = self.growth_at(k);
+        let tau0 = t.at(k) - self.t_ref;
+        let tau_max = t.at(k.saturating_add(t.longest())) - self.t_ref;
+        let near = self.near(
+            &(a + self.reach.min),
+            &(a + self.reach.max),
+            [tau0, tau_max],
+            growth,
+        );
+        if near == 0 {
+            return mask;
+        }
+        let mut safe = mask;
+        let mut bits = mask;
+        while bits != 0 {
+            let o = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let u = grid.world(grid.target(at, o)) - a;
+            let dur = law::duration(grid.offsets().exact(o), t.speed());
+            let tau_end = t.at(k.saturating_add(t.buckets(o))) - self.t_ref;
+            let unit = Unit {
+                a,
+                u,
+                tau0,
+                dur,
+                tau_end,
+                growth,
+            };
+            if self.unit_hits(near, &unit) {
+                safe &= !(1u64 << o);
+            }
+        }
+        safe
+    }
+
+    fn hold_is_safe<const P: usize, const L: usize, const W: usize>(
+        &self,
+        grid: &Grid<P, L, W>,
+        at: u32,
+        k0: u32,
+        k1: u32,
+    ) -> bool {
+        if self.shapes.is_empty() || k1 <= k0 {
+            return true;
+        }
+        if !self.bound_to(grid) {
+            return false;
+        }
+        let a = grid.world(at);
+        let growth = self.growth_at(k0);
+        let tau0 = self.timing.at(k0) - self.t_ref;
+        let tau1 = self.timing.at(k1) - self.t_ref;
+        let near = self.near(&a, &a, [tau0, tau1], growth);
+        let unit = Unit {
+            a,
+            u: Vec3::zeros(),
+            tau0,
+            dur: 0.0,
+            tau_end: tau1,
+            growth,
+        };
+        !self.unit_hits(near, &unit)
+    }
+}
