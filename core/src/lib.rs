@@ -29,8 +29,9 @@
 //!    against the obstacles' predicted motion (the `Dynamic` hook of the planners).
 //! 7. [`colony`] and [`optimum`], the planners. `colony`: the improved ant colony (SPEC §3)
 //!    and the classic Ant System (SPEC §4), each in fixed point (the flight kernel) and in
-//!    `f32` (the reference), step-wise or run to completion. `optimum`: the exact grid optimum
-//!    by dynamic programming over the planes.
+//!    `f32` (the reference), step-wise or run to completion, on the static grid or in time
+//!    against moving obstacles from any live point and bucket. `optimum`: the exact grid
+//!    optimum by dynamic programming over the planes.
 //! 8. [`smooth`]: path post-processing off the grid: shortcutting and continuous relaxation
 //!    of a valid path into a shorter one, valid under the same exact segment test.
 //! 9. [`mod@reference`]: the paper scene and the capacity presets (`SmallGrid`, `HostGrid`, …).

@@ -26,6 +26,13 @@ pub enum ColonyError {
     /// An internal invariant failed (a live point without a feasible move). Never expected;
     /// reported rather than panicking.
     Stuck,
+    /// A timed run's origin is not a live point of the grid, is the goal, or leaves more
+    /// moves than the capacity `N`.
+    Origin,
+    /// The moving-obstacle test is not timed for this grid (its offsets differ).
+    NotTimed,
+    /// A timed run's hold settings are out of range.
+    Holds,
 }
 
 impl fmt::Display for ColonyError {
@@ -40,6 +47,9 @@ impl fmt::Display for ColonyError {
             ColonyError::TooManyIterations => write!(f, "more iterations than the capacity"),
             ColonyError::GridTooLarge => write!(f, "the grid exceeds the colony capacity"),
             ColonyError::Stuck => write!(f, "internal error: an ant found no feasible move"),
+            ColonyError::Origin => write!(f, "the timed run's origin is not a live point"),
+            ColonyError::NotTimed => write!(f, "the moving obstacles are not timed for this grid"),
+            ColonyError::Holds => write!(f, "hold_share must be in [0, 1]"),
         }
     }
 }

@@ -20,6 +20,9 @@ mod pheromone;
 #[cfg(feature = "reference-walk")]
 mod reference_walk;
 mod targets;
+mod timed;
+#[cfg(test)]
+mod timed_tests;
 #[cfg(test)]
 mod tuned_tests;
 mod walk;
@@ -33,6 +36,7 @@ pub use kernel::{Fixed, Float, Kernel, Prepared};
 pub use reference_walk::{
     Census, PlainArithmetic, PlainFixed, PlainFloat, detour_x, first_max, linear_roulette,
 };
+pub use timed::{HOLDS, TimedAnts, TimedConfig};
 
 use crate::grid::{Grid, Heuristic};
 use crate::path::{GridPath, exact_length};
@@ -280,22 +284,33 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 
     /// Records ant `a`'s path when it beats the best so far (strictly shorter).
     fn offer_best<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>, a: usize) {
-        let Some(&len) = self.lens.get(a) else { return };
+        self.offer(a, |moves| exact_length(grid, moves));
+    }
+
+    /// Records ant `a`'s path when it beats the best so far (strictly shorter), with the
+    /// exact figure `exact` gives for its moves; returns whether it did. Inlined, so that
+    /// the static run compiles as it did before the timed runs shared it.
+    #[inline(always)]
+    pub(super) fn offer(&mut self, a: usize, exact: impl FnOnce(&[u8]) -> f64) -> bool {
+        let Some(&len) = self.lens.get(a) else {
+            return false;
+        };
         let shorter = len.partial_cmp(&self.best_len) == Some(core::cmp::Ordering::Less);
         if self.has_best && !shorter {
-            return;
+            return false;
         }
         let (Some(src), Some(dst)) = (self.paths.get(a), self.best_moves.get_mut(..self.moves))
         else {
-            return;
+            return false;
         };
         if let Some(src) = src.get(..self.moves) {
             dst.copy_from_slice(src);
         }
         self.best_len = len;
-        self.best_exact = exact_length(grid, dst);
+        self.best_exact = exact(dst);
         self.best_iter = self.iter;
         self.has_best = true;
+        true
     }
 }
 
@@ -368,6 +383,9 @@ mod tests {
             ColonyError::TooManyIterations,
             ColonyError::GridTooLarge,
             ColonyError::Stuck,
+            ColonyError::Origin,
+            ColonyError::NotTimed,
+            ColonyError::Holds,
         ] {
             assert!(!e.to_string().is_empty());
         }

@@ -10,11 +10,25 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// Improved colony, eqs. (12)–(13): every point of the best path so far moves toward
     /// K / L_best.
     pub(super) fn reinforce_best<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>) {
+        self.reinforce_best_from(grid, || grid.start());
+    }
+
+    /// [`Self::reinforce_best`] for a best path that starts at `from()`. The start is asked
+    /// for only when there is a best path and the body is inlined, so that the static run
+    /// compiles exactly as it did before this variant (its instruction counts on the target
+    /// are the README's: with the start computed first, 28 fewer per iteration on a
+    /// Cortex-M4, which would have changed them).
+    #[inline(always)]
+    pub(super) fn reinforce_best_from<const L: usize, const W: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+        from: impl FnOnce() -> u32,
+    ) {
         if !self.has_best {
             return;
         }
         let delta = K::deposit_for(&self.consts, self.best_len);
-        let mut at = grid.start();
+        let mut at = from();
         self.global_at(at, delta);
         for m in 0..self.moves {
             let o = self.best_moves.get(m).copied().unwrap_or(0);
@@ -35,14 +49,28 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         &mut self,
         grid: &Grid<P, L, W>,
     ) {
+        self.evaporate_and_deposit_from(grid, grid.start(), u64::MAX);
+    }
+
+    /// [`Self::evaporate_and_deposit`] for paths from `from`; only the ants whose bit is set
+    /// in `finished` deposit (a timed ant that was dropped has no path to reward).
+    pub(super) fn evaporate_and_deposit_from<const L: usize, const W: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+        from: u32,
+        finished: u64,
+    ) {
         let points = (self.points as usize).min(P);
         for t in self.tau.iter_mut().take(points) {
             *t = K::evaporate(&self.consts, *t);
         }
         for a in 0..usize::from(self.config.ants).min(A) {
+            if finished >> (a & 63) & 1 == 0 {
+                continue;
+            }
             let len = self.lens.get(a).copied().unwrap_or(K::LEN_ZERO);
             let delta = K::deposit_for(&self.consts, len);
-            let mut at = grid.start();
+            let mut at = from;
             self.deposit_at(at, delta);
             for m in 0..self.moves {
                 let o = self

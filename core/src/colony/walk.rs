@@ -61,7 +61,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// The [`rule`] of this run's configuration.
-    fn rule(&self) -> u8 {
+    pub(super) fn rule(&self) -> u8 {
         if self.config.algorithm != Algorithm::Improved {
             rule::CLASSIC
         } else if self.heuristic == Heuristic::Detour {
@@ -114,7 +114,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// Eq. (10): with probability q0 the largest τ·η (ties to the lowest offset), else the
     /// roulette wheel of eq. (9).
     #[inline(always)]
-    fn choose_improved<R: Rng, const L: usize, const W: usize, const RULE: u8>(
+    pub(super) fn choose_improved<R: Rng, const L: usize, const W: usize, const RULE: u8>(
         &self,
         grid: &Grid<P, L, W>,
         rng: &mut R,
@@ -179,7 +179,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// Ant System: roulette wheel over τ^α·η^β (α = 1).
-    fn choose_classic<R: Rng, const L: usize, const W: usize>(
+    pub(super) fn choose_classic<R: Rng, const L: usize, const W: usize>(
         &self,
         grid: &Grid<P, L, W>,
         rng: &mut R,
@@ -229,15 +229,15 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 
 /// How a run picks its moves, fixed for the whole run and given to the walk as a constant,
 /// so that each rule has a walk loop of its own and no move tests which rule applies.
-mod rule {
+pub(super) mod rule {
     /// Improved, β = 1, ratio or product grid: τ·⌊η·f⌋.
-    pub(super) const RATIO: u8 = 0;
+    pub(in crate::colony) const RATIO: u8 = 0;
     /// Improved on a detour grid (any β).
-    pub(super) const DETOUR: u8 = 1;
+    pub(in crate::colony) const DETOUR: u8 = 1;
     /// Improved, β ≠ 1, ratio or product grid: the classic weight.
-    pub(super) const BETA: u8 = 2;
+    pub(in crate::colony) const BETA: u8 = 2;
     /// Ant System.
-    pub(super) const CLASSIC: u8 = 3;
+    pub(in crate::colony) const CLASSIC: u8 = 3;
 }
 
 /// An improved decision with β ≠ 1 on a ratio or product grid: the classic weight

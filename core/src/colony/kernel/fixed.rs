@@ -118,6 +118,10 @@ impl Kernel for Fixed {
         a.wrapping_add(b)
     }
 
+    fn world_len(offsets: &Offsets, len: f64) -> u64 {
+        offsets.world_to_fixed(len)
+    }
+
     #[inline(always)]
     fn local_update(c: &Self::Consts, tau: u16) -> u16 {
         let t = (u64::from(tau) * c.keep_local) >> 16;

@@ -111,6 +111,10 @@ impl Kernel for Float {
         a + b
     }
 
+    fn world_len(_offsets: &Offsets, len: f64) -> f32 {
+        len as f32
+    }
+
     #[inline(always)]
     fn local_update(c: &Self::Consts, tau: f32) -> f32 {
         (tau * c.keep_local).max(c.tau_min)
