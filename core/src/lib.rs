@@ -31,9 +31,11 @@
 //!    and the classic Ant System (SPEC §4), each in fixed point (the flight kernel) and in
 //!    `f32` (the reference), step-wise or run to completion, on the static grid or in time
 //!    against moving obstacles from any live point and bucket. `optimum`: the exact grid
-//!    optimum by dynamic programming over the planes.
-//! 8. [`smooth`]: path post-processing off the grid: shortcutting and continuous relaxation
-//!    of a valid path into a shorter one, valid under the same exact segment test.
+//!    optimum by dynamic programming over the planes, and over (point, bucket) in time.
+//! 8. [`smooth`] and [`replan`]. `smooth`: path post-processing off the grid: shortcutting
+//!    and continuous relaxation of a valid path into a shorter one, valid under the same
+//!    exact segment test. `replan`: the closed loop of SPEC §8: what an update commits,
+//!    where and when the warm replan starts, and what the arm does if it cannot.
 //! 9. [`mod@reference`]: the paper scene and the capacity presets (`SmallGrid`, `HostGrid`, …).
 //!
 //! ### The arm, bottom up (it may use the planner's leaves, nothing else of it)
@@ -88,6 +90,7 @@ pub mod optimum;
 pub mod params;
 pub mod path;
 pub mod reference;
+pub mod replan;
 pub mod scene;
 pub mod smooth;
 pub mod tracking;

@@ -4,7 +4,13 @@
 //! valid path is one backward sweep: the cost-to-goal of a live point is the minimum over
 //! its feasible moves of the move's exact length plus the target's cost. O(live × window),
 //! no recursion, no priority queue. It is the yardstick for every colony and a planner in
-//! its own right.
+//! its own right. [`TimedOptimum`] is its counterpart in time, against moving obstacles.
+
+mod timed;
+#[cfg(test)]
+mod timed_tests;
+
+pub use timed::TimedOptimum;
 
 use crate::grid::Grid;
 use crate::path::GridPath;
@@ -21,6 +27,10 @@ pub enum OptimumError {
     Unreachable,
     /// The path has more points than the capacity `M` of the result.
     PathTooLong,
+    /// The scratch of a [`TimedOptimum`] is too small for the live points × the horizon.
+    ScratchTooSmall,
+    /// A timed origin is not a live point (or is the goal).
+    Origin,
 }
 
 impl fmt::Display for OptimumError {
@@ -29,6 +39,10 @@ impl fmt::Display for OptimumError {
             OptimumError::GridNotBuilt => write!(f, "the grid has not been built"),
             OptimumError::Unreachable => write!(f, "the goal is unreachable from the start"),
             OptimumError::PathTooLong => write!(f, "the path exceeds the result capacity"),
+            OptimumError::ScratchTooSmall => {
+                write!(f, "the scratch is too small for the horizon")
+            }
+            OptimumError::Origin => write!(f, "the origin is not a live point"),
         }
     }
 }
