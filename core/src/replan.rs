@@ -3,14 +3,16 @@
 //!
 //! The loop owns the plan being executed ([`Closed::plan`]). At an update at time `t`
 //! ([`Closed::cut`]) the unit the arm is in is committed: a move (with its rest to the next
-//! bucket) runs to its end; a hold is interruptible at the next bucket boundary. The waypoint
-//! where the committed part ends is the replan's origin, and the bucket it is there at rest
-//! from is `rest`. The planner needs `latency` seconds (its bounded work, e.g. one colony
-//! iteration per control period); the new plan may depart no earlier than the first bucket
-//! after `t + latency`, so if that is later than `rest` the arm holds there until then, and
-//! the loop counts a late replan. Units that start before the next update (bucket
-//! `guard_before`) are committed before the planner hears of the obstacles again, so they are
-//! tested with the surprise guard (`motion::Movers::guard`).
+//! bucket) runs to its end; a hold is interruptible at the next bucket boundary. The planner
+//! needs `latency` seconds (its bounded work, e.g. one colony iteration per control period),
+//! so the new plan may depart no earlier than the first bucket after `t + latency`: a unit
+//! of the previous plan that departs before that is committed too, if the update still finds
+//! it safe. The waypoint where the committed part ends is the replan's origin, at rest there
+//! from bucket `rest`; if the replan is ready only after the previous plan's departure from
+//! there, the arm holds for it and the loop counts a late replan. Units that start before
+//! the next update (bucket `guard_before`) are committed before the planner hears of the
+//! obstacles again, so every test of this update is made with the surprise guard up to then
+//! (`motion::Movers::guard`, set by the caller before the cut).
 //!
 //! [`Closed::adopt`] takes the planner's result: checked again as it will be executed (the
 //! wait for the replan included); if there is none or it fails, the rest of the previous plan
@@ -79,7 +81,8 @@ pub enum Adopted {
 pub struct LoopStats {
     /// Updates that replanned.
     pub replans: u32,
-    /// Replans not ready when the committed part ended: the arm held for them.
+    /// Replans not ready by the previous plan's departure from their origin: the arm held
+    /// for them.
     pub late: u32,
     /// Updates that kept the previous plan.
     pub kept: u32,
@@ -143,37 +146,83 @@ impl<const N: usize> Closed<N> {
                 .is_some_and(|w| w.depart <= t)
     }
 
-    /// The update at time `t`: commits the unit in progress and says what to plan; `None`
-    /// when the arm is on its last move.
-    pub fn cut<const P: usize, const L: usize, const W: usize>(
+    /// The bucket before which units are guarded, for an update at time `t`: the next
+    /// update's (set it with `Movers::guard` before [`Closed::cut`]).
+    pub fn guard_before(&self, timing: &Timing, t: f64) -> u32 {
+        timing.bucket_at_or_after(t + self.config.period)
+    }
+
+    /// The update at time `t` (`dynamic` predicting from it, guarded up to
+    /// [`Closed::guard_before`]): commits the unit in progress, and the units after it that
+    /// depart before the replan is ready while `dynamic` still finds them safe; says what to
+    /// plan. `None` when the arm is on its last move.
+    pub fn cut<const P: usize, const L: usize, const W: usize, D: Dynamic>(
         &mut self,
         grid: &Grid<P, L, W>,
-        timing: &Timing,
+        dynamic: &D,
         t: f64,
     ) -> Option<Request> {
         self.cut = None;
+        let timing = dynamic.timing();
         let n = self.plan.moves().len();
         let now = timing.bucket_at_or_after(t);
-        let (i, w) = self
-            .plan
-            .waypoints(grid, timing)
-            .enumerate()
-            .take(n.max(1))
-            .find(|(i, w)| *i >= n || t < w.depart)?;
-        let rest = w.rest.max(now);
         let ready = timing.bucket_at_or_after(t + self.config.latency);
+        let mut found = None;
+        for (i, w) in self.plan.waypoints(grid, timing).enumerate() {
+            if i >= n {
+                found = Some((i, w));
+                break;
+            }
+            if t >= w.depart {
+                continue; // departed before the update
+            }
+            // Not departed yet: the arm is (or will be) here. Commit its unit too if it
+            // departs before the replan is ready and is still safe.
+            found = Some((i, w));
+            let from = w.rest.max(now);
+            if w.leave >= ready || !self.unit_is_safe(grid, dynamic, i, from, w.leave) {
+                break;
+            }
+        }
+        let (i, w) = found?;
+        if i >= n && n > 0 {
+            return None; // on (or committed to) the last move
+        }
+        let rest = w.rest.max(now);
         let req = Request {
             origin: w.point,
             rest,
             start: rest.max(ready),
-            guard_before: timing.bucket_at_or_after(t + self.config.period),
+            guard_before: self.guard_before(timing, t),
         };
         self.stats.replans += 1;
-        if req.start > req.rest {
+        // Late: the arm must wait past the previous plan's own departure for the replan.
+        if i < n && req.start > w.leave {
             self.stats.late += 1;
         }
         self.cut = Some((i, req));
         Some(req)
+    }
+
+    /// Whether unit `i` of the plan, resting at its waypoint from bucket `from` and
+    /// departing at `leave`, is safe by `dynamic`.
+    fn unit_is_safe<const P: usize, const L: usize, const W: usize, D: Dynamic>(
+        &self,
+        grid: &Grid<P, L, W>,
+        dynamic: &D,
+        i: usize,
+        from: u32,
+        leave: u32,
+    ) -> bool {
+        let Some(&o) = self.plan.moves().get(i) else {
+            return false;
+        };
+        let Some(w) = self.plan.waypoints(grid, dynamic.timing()).nth(i) else {
+            return false;
+        };
+        let bit = 1u64 << (o & 63);
+        dynamic.hold_is_safe(grid, w.point, from, leave)
+            && dynamic.safe_moves(grid, w.point, leave, bit) != 0
     }
 
     /// The waypoints the latest [`Closed::cut`] fixed, the plan's origin first (with its true
@@ -249,6 +298,32 @@ impl<const N: usize> Closed<N> {
         }
         self.plan = TimedPlan::new(req.origin, req.rest);
         Adopted::Held
+    }
+}
+
+/// A stable digest of an executed motion, so that two tools can compare one: 64-bit FNV-1a
+/// over every waypoint's arrival and departure times and world coordinates, as the
+/// little-endian bytes of their IEEE-754 bits, in order.
+#[derive(Default)]
+pub struct LogHash(fnv::FnvHasher);
+
+impl LogHash {
+    /// The digest of nothing.
+    pub fn new() -> Self {
+        LogHash(fnv::FnvHasher::default())
+    }
+
+    /// Adds one waypoint.
+    pub fn add(&mut self, arrive: f64, depart: f64, point: [f64; 3]) {
+        use core::hash::Hasher;
+        for x in [arrive, depart, point[0], point[1], point[2]] {
+            self.0.write(&x.to_bits().to_le_bytes());
+        }
+    }
+
+    /// The digest so far.
+    pub fn finish(&self) -> u64 {
+        core::hash::Hasher::finish(&self.0)
     }
 }
 
@@ -331,7 +406,7 @@ mod tests {
         let mut c = Closed::new(Some(line(&g, o)), g.start(), cfg);
         // 16 buckets per move: at t = 1 s the arm is on its first move, which ends at
         // bucket 16 (1.875 s); the replan is ready long before.
-        let r = c.cut(&*g, &t, 1.0).unwrap();
+        let r = c.cut(&*g, &m, 1.0).unwrap();
         assert_eq!(
             (r.origin, r.rest, r.start),
             (g.target(g.start(), usize::from(o)), 16, 16)
@@ -341,25 +416,44 @@ mod tests {
         // No plan: the rest of the old one is kept.
         assert_eq!(c.adopt(&*g, &m, None), Adopted::KeptOld);
         assert_eq!(c.plan().moves().len(), 5);
-        // Late: at 3.7 s the arm arrives at bucket 32 (3.75 s), before the replan is ready
-        // (3.9 s).
-        let r = c.cut(&*g, &t, 3.7).unwrap();
-        assert_eq!(r.rest, 32);
-        assert!(r.start > r.rest && c.stats().late == 1);
+        // At 3.7 s the arm is about to arrive at waypoint 1 of this plan (bucket 32, 3.75 s),
+        // before the replan is ready (3.9 s): its next move departs then and is still safe,
+        // so it is committed too and the replan starts at the waypoint after.
+        let r = c.cut(&*g, &m, 3.7).unwrap();
+        assert_eq!((r.rest, r.start), (48, 48));
+        assert_eq!(c.stats().late, 0);
+        assert_eq!(c.committed(&*g, &t).count(), 2);
         let mut wait = TimedPlan::<8>::new(r.origin, r.start);
-        for _ in 0..4 {
-            wait.push(0, o).unwrap();
+        for _ in 0..3 {
+            wait.push(2, o).unwrap();
         }
         assert_eq!(c.adopt(&*g, &m, Some(&wait)), Adopted::Replanned);
-        assert_eq!(
-            c.plan().holds()[0] as u32,
-            r.start - r.rest,
-            "the wait is a hold"
-        );
+        assert_eq!(c.plan().holds(), &[2, 2, 2]);
         // On the last move there is nothing to replan.
-        let last = c.plan().waypoints(&*g, &t).nth(3).unwrap();
-        assert!(c.is_final(&*g, &t, last.depart) && c.cut(&*g, &t, last.depart).is_none());
+        let last = c.plan().waypoints(&*g, &t).nth(2).unwrap();
+        assert!(c.is_final(&*g, &t, last.depart) && c.cut(&*g, &m, last.depart).is_none());
         assert_eq!(c.stats().replans, 2);
+    }
+
+    #[test]
+    fn a_unit_the_update_finds_unsafe_is_not_committed_and_the_arm_waits_for_the_replan() {
+        let (g, mut m, o) = setup();
+        // A cube on the line at x = 3 (still): the move from x = 2 to x = 3 is unsafe.
+        let mut v = std::vec::Vec::new();
+        for i in 0..8 {
+            let s = |b: i32| if i >> b & 1 == 0 { -0.3 } else { 0.3 };
+            v.push([3.0 + s(0), 2.0 + s(1), 2.0 + s(2)]);
+        }
+        m.push(&ConvexPolyhedron::from_vertices(&v).unwrap())
+            .unwrap();
+        m.predict(3.7, &[MoverState::STILL]).unwrap();
+        let t = *m.timing();
+        let cfg = LoopConfig::new_checked(1.0, 0.2, 0.0).unwrap();
+        let mut c = Closed::new(Some(line(&g, o)), g.start(), cfg);
+        let r = c.cut(&*g, &m, 3.7).unwrap();
+        assert_eq!(g.world(r.origin).x, 2.0);
+        assert_eq!((r.rest, r.start), (32, t.bucket_at_or_after(3.9)));
+        assert_eq!(c.stats().late, 1);
     }
 
     #[test]
@@ -389,7 +483,7 @@ mod tests {
         let t = *m.timing();
         let cfg = LoopConfig::new_checked(1.0, 0.0, 0.0).unwrap();
         let mut c = Closed::new(Some(line(&g, o)), g.start(), cfg);
-        let r = c.cut(&*g, &t, 0.5).unwrap();
+        let r = c.cut(&*g, &m, 0.5).unwrap();
         let tail = c.plan().tail(&*g, &t, 1).unwrap();
         assert!(!tail.is_valid(&*g, &m));
         assert_eq!(c.adopt(&*g, &m, Some(&tail)), Adopted::Held);

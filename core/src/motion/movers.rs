@@ -76,6 +76,7 @@ pub struct Movers<const M: usize, const F: usize> {
     t_ref: f64,
     growth: f64,
     guard_before: u32,
+    guard_period: f64,
     timing: Timing,
     axes: [Vec3; 3],
     reach: Aabb,
@@ -91,6 +92,7 @@ impl<const M: usize, const F: usize> Movers<M, F> {
             t_ref: 0.0,
             growth: 0.0,
             guard_before: 0,
+            guard_period: 0.0,
             timing: Timing::new(),
             axes: [Vec3::new(0.0, 0.0, 0.0); 3],
             reach: Aabb::empty(),
@@ -179,19 +181,27 @@ impl<const M: usize, const F: usize> Movers<M, F> {
         self.t_ref = t;
         self.growth = 0.0;
         self.guard_before = 0;
+        self.guard_period = 0.0;
         Ok(())
     }
 
-    /// The guard against surprises: units that start before bucket `before` are tested with
-    /// every solid grown by `growth·(t' − t)` at time `t'` (`t` the update's time), so that an
-    /// obstacle whose velocity changes by at most `growth` after the update still misses
-    /// them. Later units are replanned before they start.
-    pub fn guard(&mut self, growth: f64, before: u32) -> Result<(), MotionError> {
+    /// The guard against surprises. Units that start before bucket `before` (the next
+    /// update's) are tested with every solid grown by `growth·(t' − t)` at time `t'` (`t` the
+    /// update's time), so that an obstacle whose velocity changes by at most `growth` after
+    /// the update still misses them. A later unit will be tested so by the update before it
+    /// starts, at most `period` before it: it is tested now with the solids grown by
+    /// `growth·(t' − t0 + period)` (`t0` its departure), so that a plan does not lead where
+    /// that update will refuse every move.
+    pub fn guard(&mut self, growth: f64, before: u32, period: f64) -> Result<(), MotionError> {
         if !(growth.is_finite() && growth >= 0.0) {
             return Err(MotionError::BadSurprise);
         }
+        if !(period.is_finite() && period >= 0.0) {
+            return Err(MotionError::BadPeriod);
+        }
         self.growth = growth;
         self.guard_before = before;
+        self.guard_period = period;
         Ok(())
     }
 
@@ -225,24 +235,28 @@ impl<const M: usize, const F: usize> Movers<M, F> {
         self.generation == Some(g.generation()) && g.frame().is_some()
     }
 
-    /// Margin growth of a unit departing at bucket `k`.
-    fn growth_at(&self, k: u32) -> f64 {
-        if k < self.guard_before {
-            self.growth
-        } else {
+    /// The guard of a unit departing at bucket `k`, relative time `tau0`.
+    fn guard_at(&self, k: u32, tau0: f64) -> Guard {
+        let base = if k < self.guard_before {
             0.0
+        } else {
+            tau0 - self.guard_period
+        };
+        Guard {
+            growth: self.growth,
+            base,
         }
     }
 
     /// Bit `i` set when obstacle `i`'s swept box over relative times `tau` meets the box of
     /// `lo..hi` (world, before the obstacle's shift).
-    fn near(&self, lo: &Vec3, hi: &Vec3, tau: [f64; 2], growth: f64) -> u32 {
+    fn near(&self, lo: &Vec3, hi: &Vec3, tau: [f64; 2], guard: Guard) -> u32 {
         let mut bits = 0u32;
         for (i, (s, st)) in self.shapes.iter().zip(self.states.iter()).enumerate() {
             let w = crate::geometry::vec3(st.velocity);
             let shift = crate::geometry::vec3(st.shift);
             let (w0, w1) = (w * tau[0], w * tau[1]);
-            let m = Vec3::repeat(grown(growth, tau[1]));
+            let m = Vec3::repeat(guard.at(tau[1]));
             let min = s.bounds.min + shift + w0.inf(&w1) - m;
             let max = s.bounds.max + shift + w0.sup(&w1) + m;
             let meets = lo.x <= max.x
@@ -261,7 +275,7 @@ impl<const M: usize, const F: usize> Movers<M, F> {
         let (a, u) = (&unit.a, &unit.u);
         let b = a + u;
         let (lo, hi) = (a.inf(&b), a.sup(&b));
-        let bits = near & self.near(&lo, &hi, [unit.tau0, unit.tau_end], unit.growth);
+        let bits = near & self.near(&lo, &hi, [unit.tau0, unit.tau_end], unit.guard);
         for (i, (s, st)) in self.shapes.iter().zip(self.states.iter()).enumerate() {
             if bits >> (i & 31) & 1 == 0 {
                 continue;
@@ -272,14 +286,7 @@ impl<const M: usize, const F: usize> Movers<M, F> {
                 s: [0.0, 1.0],
                 tau: [unit.tau0, unit.tau_end],
             };
-            if !rect_hits(
-                &s.faces,
-                &w,
-                &rel,
-                u,
-                whole,
-                grown(unit.growth, unit.tau_end),
-            ) {
+            if !rect_hits(&s.faces, &w, &rel, u, whole, unit.guard.at(unit.tau_end)) {
                 continue;
             }
             if unit.dur <= 0.0 {
@@ -297,7 +304,7 @@ impl<const M: usize, const F: usize> Movers<M, F> {
                     s: [s0, s1],
                     tau: [lo_t, hi_t],
                 };
-                if rect_hits(&s.faces, &w, &rel, u, slice, grown(unit.growth, hi_t)) {
+                if rect_hits(&s.faces, &w, &rel, u, slice, unit.guard.at(hi_t)) {
                     return true;
                 }
             }
@@ -314,13 +321,22 @@ struct Unit {
     tau0: f64,
     dur: f64,
     tau_end: f64,
-    growth: f64,
+    guard: Guard,
 }
 
-/// The guard's margin at relative time `tau` (never negative).
-#[inline]
-fn grown(growth: f64, tau: f64) -> f64 {
-    growth * tau.max(0.0)
+/// A unit's guard: the solids grow by `growth·(τ − base)` at relative time `τ` (never by
+/// less than 0).
+#[derive(Clone, Copy)]
+struct Guard {
+    growth: f64,
+    base: f64,
+}
+
+impl Guard {
+    #[inline]
+    fn at(&self, tau: f64) -> f64 {
+        self.growth * (tau - self.base).max(0.0)
+    }
 }
 
 impl<const M: usize, const F: usize> Default for Movers<M, F> {
@@ -353,14 +369,14 @@ impl<const M: usize, const F: usize> Dynamic for Movers<M, F> {
         }
         let a = grid.world(at);
         let t = &self.timing;
-        let growth = self.growth_at(k);
         let tau0 = t.at(k) - self.t_ref;
+        let guard = self.guard_at(k, tau0);
         let tau_max = t.at(k.saturating_add(t.longest())) - self.t_ref;
         let near = self.near(
             &(a + self.reach.min),
             &(a + self.reach.max),
             [tau0, tau_max],
-            growth,
+            guard,
         );
         if near == 0 {
             return mask;
@@ -379,7 +395,7 @@ impl<const M: usize, const F: usize> Dynamic for Movers<M, F> {
                 tau0,
                 dur,
                 tau_end,
-                growth,
+                guard,
             };
             if self.unit_hits(near, &unit) {
                 safe &= !(1u64 << o);
@@ -402,17 +418,17 @@ impl<const M: usize, const F: usize> Dynamic for Movers<M, F> {
             return false;
         }
         let a = grid.world(at);
-        let growth = self.growth_at(k0);
         let tau0 = self.timing.at(k0) - self.t_ref;
         let tau1 = self.timing.at(k1) - self.t_ref;
-        let near = self.near(&a, &a, [tau0, tau1], growth);
+        let guard = self.guard_at(k0, tau0);
+        let near = self.near(&a, &a, [tau0, tau1], guard);
         let unit = Unit {
             a,
             u: Vec3::zeros(),
             tau0,
             dur: 0.0,
             tau_end: tau1,
-            growth,
+            guard,
         };
         !self.unit_hits(near, &unit)
     }

@@ -139,7 +139,7 @@ fn compare(seed: u64, guard: bool) -> Tally {
         // With the guard on, the true velocity differs by up to the growth.
         let growth = 0.4;
         let w_true = if guard {
-            m.guard(growth, k + 1).unwrap();
+            m.guard(growth, k + 1, 0.0).unwrap();
             let d = vec3([
                 uniform(&mut rng, -1.0, 1.0),
                 uniform(&mut rng, -1.0, 1.0),
@@ -256,5 +256,6 @@ fn unbound_movers_refuse_everything_and_no_movers_allow_everything() {
         m.predict(f64::NAN, &[MoverState::STILL]),
         Err(MotionError::BadTime)
     );
-    assert_eq!(m.guard(-1.0, 3), Err(MotionError::BadSurprise));
+    assert_eq!(m.guard(-1.0, 3, 0.0), Err(MotionError::BadSurprise));
+    assert_eq!(m.guard(0.1, 3, f64::NAN), Err(MotionError::BadPeriod));
 }
