@@ -61,6 +61,11 @@ pub enum Command {
         after_help = "Examples:\n  host-sim track scenes/paper.toml\n  host-sim track scenes/paper.toml --json --csv paper-track.csv\n  host-sim track scenes/paper.toml --plot plots              # plots/paper-track.{svg,png}\n  host-sim track scenes/paper.toml --plot docs/img --format png   # the committed docs/img/paper-track.png"
     )]
     Track(commands::track::TrackArgs),
+    /// Closed loop against moving obstacles (SPEC §8): replan every period, or plan once.
+    #[command(
+        after_help = "Examples:\n  host-sim simulate scenes/moving/crossing.toml\n  host-sim simulate scenes/moving/crossing.toml --no-replan --json\n  host-sim simulate scenes/moving/crossing.toml --plot plots     # plots/crossing-motion.{svg,png}"
+    )]
+    Simulate(commands::simulate::SimulateArgs),
 }
 
 /// Parses the command line, runs the command, prints, and returns the exit code.
@@ -96,6 +101,7 @@ pub fn main() -> ExitCode {
         Command::Model(a) => finish(a.common.mode(), commands::model::run(a)),
         Command::Kinematics(a) => finish(a.common.mode(), commands::kinematics::run(a)),
         Command::Track(a) => finish(a.common.mode(), commands::track::run(a)),
+        Command::Simulate(a) => finish(a.common.mode(), commands::simulate::run(a)),
     }
 }
 

@@ -21,6 +21,8 @@ pub mod output;
 pub mod planner;
 pub mod plot;
 pub mod scene_file;
+pub mod scene_motion;
+pub mod simulate;
 pub mod stats;
 pub mod table;
 pub mod tracking;

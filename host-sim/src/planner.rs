@@ -25,8 +25,16 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// Builds the grid; a grid too large or an unreachable goal is bad input (exit 2).
+    /// Builds the grid; a grid too large or an unreachable goal is bad input (exit 2), and so
+    /// is a scene with moving obstacles (these commands plan without time).
     pub fn new(file: SceneFile, heuristic: Heuristic) -> Result<Prepared, CliError> {
+        file.require_static()?;
+        Self::with_motion(file, heuristic)
+    }
+
+    /// [`Prepared::new`] for a scene that may have moving obstacles: the grid of its static
+    /// part (`host-sim simulate`).
+    pub fn with_motion(file: SceneFile, heuristic: Heuristic) -> Result<Prepared, CliError> {
         let mut grid = Box::new(HostGrid::new());
         let t = Instant::now();
         let stats = grid

@@ -10,6 +10,7 @@ use crate::error::CliError;
 use crate::exact::Exact;
 use crate::files::read_text;
 use crate::limits::MAX_INPUT_BYTES;
+use crate::scene_motion::{FileChange, FileMotion, FileReplan, Motion, MovingKeys};
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use spacearm_core::colony::ColonyConfig;
@@ -34,6 +35,10 @@ struct FileScene {
     workspace: Option<Spanned<FileWorkspace>>,
     #[serde(default)]
     objective: Option<Spanned<FileObjective>>,
+    #[serde(default)]
+    motion: Option<Spanned<FileMotion>>,
+    #[serde(default)]
+    replan: Option<Spanned<FileReplan>>,
 }
 
 /// The optional `[objective]` table (SPEC §7): the objective a command uses by default.
@@ -108,6 +113,19 @@ struct FileBounds {
 #[serde(deny_unknown_fields)]
 struct FileObstacle {
     vertices: Vec<Exact<f64, 3>>,
+    #[serde(default)]
+    velocity: Option<Spanned<Exact<f64, 3>>>,
+    #[serde(default)]
+    changes: Option<Spanned<Vec<Spanned<FileChange>>>>,
+}
+
+impl FileObstacle {
+    fn moving(&self) -> MovingKeys<'_> {
+        MovingKeys {
+            velocity: self.velocity.as_ref(),
+            changes: self.changes.as_ref(),
+        }
+    }
 }
 
 /// The optional `[aco]` table: a preset, a seed, and overrides of the improved colony.
@@ -145,6 +163,9 @@ pub struct SceneFile {
     pub workspace: Option<Workspace>,
     /// `[objective] kind`, if the file has one.
     pub objective: Option<Objective>,
+    /// The moving obstacles and the `[motion]` and `[replan]` settings (SPEC §8); the
+    /// static `scene` holds the other obstacles.
+    pub motion: Motion,
     /// Points errors found later (grid build, reachability) at the right line.
     locator: Locator,
 }
@@ -155,6 +176,8 @@ struct Locator {
     path: PathBuf,
     text: String,
     spans: FieldSpans,
+    /// The file index of each static obstacle (moving ones are not in the static scene).
+    statics: Vec<usize>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -211,11 +234,14 @@ impl SceneFile {
             start: g.start.get_ref().into_inner(),
             goal: g.goal.get_ref().into_inner(),
         };
-        let vertex_lists: Vec<Vec<[f64; 3]>> = file
-            .obstacles
+        let statics: Vec<usize> = (0..file.obstacles.len())
+            .filter(|&i| !file.obstacles[i].get_ref().moving().is_moving())
+            .collect();
+        let vertex_lists: Vec<Vec<[f64; 3]>> = statics
             .iter()
-            .map(|o| {
-                o.get_ref()
+            .map(|&i| {
+                file.obstacles[i]
+                    .get_ref()
                     .vertices
                     .iter()
                     .map(|v| v.into_inner())
@@ -258,6 +284,7 @@ impl SceneFile {
             path: path.to_path_buf(),
             text,
             spans,
+            statics,
         };
         if let Some(e) = workspace.as_ref().and_then(|w| w.placement().err()) {
             let span = locator
@@ -268,8 +295,7 @@ impl SceneFile {
             let line = line_of(&locator.text, span.start);
             return Err(located(path, Some(line), &e.to_string()));
         }
-        let scene = Scene::new_checked(params, &verts)
-            .map_err(|e| locator.field_error(e.field(), &e.to_string()))?;
+        let scene = Scene::new_checked(params, &verts).map_err(|e| locator.scene_error(e))?;
         // Once the scene is valid: the pheromone scale depends on |SG| (the grid's start and
         // goal are these points, snapped within the scene tolerance).
         let straight = (vec3(params.goal) - vec3(params.start)).norm();
@@ -277,6 +303,7 @@ impl SceneFile {
             let line = aco_span.map(|span| line_of(&locator.text, span.start));
             return Err(located(path, line, &format!("aco: {e}")));
         }
+        let motion = locator.motion(&file, params.clearance, params.start)?;
         Ok(SceneFile {
             path: path.to_path_buf(),
             name,
@@ -286,6 +313,7 @@ impl SceneFile {
             seed,
             workspace,
             objective,
+            motion,
             locator,
         })
     }
@@ -302,7 +330,21 @@ impl SceneFile {
 
     /// A scene error, located at the line of the field it is about.
     pub fn scene_error(&self, e: &SceneError) -> CliError {
-        self.locator.field_error(e.field(), &e.to_string())
+        self.locator.scene_error(*e)
+    }
+
+    /// Refuses a scene with moving obstacles, for the commands that plan without time.
+    pub fn require_static(&self) -> Result<(), CliError> {
+        match self.motion.movers.first() {
+            Some(m) => Err(self.field_error(
+                SceneField::Obstacle(u8::try_from(m.index).unwrap_or(u8::MAX)),
+                &format!(
+                    "obstacle[{}] moves: this command plans without time (use host-sim simulate)",
+                    m.index
+                ),
+            )),
+            None => Ok(()),
+        }
     }
 
     /// An error about the `[workspace]` table, located at its line (at the `[grid]` table
@@ -320,6 +362,44 @@ impl SceneFile {
 }
 
 impl Locator {
+    /// A static scene's error, its obstacle index the file's.
+    fn scene_error(&self, e: SceneError) -> CliError {
+        let e = crate::scene_motion::remap(e, &self.statics);
+        self.field_error(e.field(), &e.to_string())
+    }
+
+    /// The moving obstacles and the `[motion]` and `[replan]` tables.
+    fn motion(
+        &self,
+        file: &FileScene,
+        clearance: f64,
+        start: [f64; 3],
+    ) -> Result<Motion, CliError> {
+        let locate = |at: usize, msg: &str| located(&self.path, Some(line_of(&self.text, at)), msg);
+        let mut movers = Vec::new();
+        for (i, o) in file.obstacles.iter().enumerate() {
+            let keys = o.get_ref().moving();
+            if keys.is_moving() {
+                let v: Vec<[f64; 3]> = o
+                    .get_ref()
+                    .vertices
+                    .iter()
+                    .map(|v| v.into_inner())
+                    .collect();
+                movers.push(crate::scene_motion::mover(
+                    i,
+                    &v,
+                    &keys,
+                    o.span(),
+                    clearance,
+                    &locate,
+                )?);
+            }
+        }
+        crate::scene_motion::check_start(&movers, start, &self.spans.obstacles, &locate)?;
+        crate::scene_motion::load(file.motion.as_ref(), file.replan.as_ref(), movers, &locate)
+    }
+
     fn field_error(&self, field: SceneField, message: &str) -> CliError {
         let s = &self.spans;
         let span = match field {

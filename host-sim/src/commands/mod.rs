@@ -8,6 +8,7 @@ pub mod kinematics;
 pub mod model;
 pub mod plan;
 pub mod plot;
+pub mod simulate;
 pub mod track;
 pub mod verify;
 

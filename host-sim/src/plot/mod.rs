@@ -10,6 +10,7 @@
 //! panic inside plotters is caught and reported as an internal error.
 
 pub mod convergence;
+pub mod motion;
 pub mod scene;
 pub mod track;
 mod track_panels;

@@ -89,7 +89,7 @@ fn strictly_between(
 }
 
 /// 2D convex hull (Andrew's monotone chain), counter-clockwise, for filled silhouettes.
-fn hull_2d(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+pub(crate) fn hull_2d(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     pts.retain(|p| p.0.is_finite() && p.1.is_finite());
     pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     pts.dedup();
