@@ -15,19 +15,32 @@ pub use crate::qemu::{cargo, root, target_dir};
 /// The `host-sim` binary, built (or found up to date) by cargo on first use.
 pub fn host_sim() -> &'static Path {
     static BIN: OnceLock<PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| {
-        let status = cargo()
-            .args(["build", "-q", "-p", "host-sim", "--bin", "host-sim"])
-            .stdout(Stdio::null())
-            .status()
-            .expect("run cargo build -p host-sim");
-        assert!(status.success(), "cargo build -p host-sim failed");
-        let bin = target_dir()
-            .join("debug")
-            .join(format!("host-sim{}", std::env::consts::EXE_SUFFIX));
-        assert!(bin.is_file(), "{} was not built", bin.display());
-        bin
-    })
+    BIN.get_or_init(|| build(false))
+}
+
+/// The release `host-sim` binary (for the suites that run hundreds of closed loops, about
+/// thirty times faster than the dev build), built by cargo on first use.
+pub fn host_sim_release() -> &'static Path {
+    static BIN: OnceLock<PathBuf> = OnceLock::new();
+    BIN.get_or_init(|| build(true))
+}
+
+fn build(release: bool) -> PathBuf {
+    let mut args = vec!["build", "-q", "-p", "host-sim", "--bin", "host-sim"];
+    if release {
+        args.push("--release");
+    }
+    let status = cargo()
+        .args(&args)
+        .stdout(Stdio::null())
+        .status()
+        .expect("run cargo build -p host-sim");
+    assert!(status.success(), "cargo build -p host-sim failed");
+    let bin = target_dir()
+        .join(if release { "release" } else { "debug" })
+        .join(format!("host-sim{}", std::env::consts::EXE_SUFFIX));
+    assert!(bin.is_file(), "{} was not built", bin.display());
+    bin
 }
 
 /// A `host-sim` command with `args`, run in `cwd` (so that relative outputs land there).

@@ -34,6 +34,7 @@ pub mod cli;
 pub mod frames;
 pub mod fuzz;
 pub mod kinematics_ref;
+pub mod moving;
 pub mod qemu;
 pub mod scenes;
 
