@@ -105,7 +105,7 @@ fn cuboid(lo: P3, hi: P3) -> Vec<P3> {
 /// in x), one in three of them changing velocity once between 2 s and 12 s by at most the
 /// surprise bound 0.5. No box holds the start or the goal (inflated) at `t = 0`.
 pub fn scenario(seed: u64) -> Scenario {
-    let mut r = Rng(seed ^ 0x5EED_0F_A5_7E57);
+    let mut r = Rng(seed ^ 0x5EED_0FA5_7E57);
     let (min, max) = ([0.0, 0.0, 0.0], [12.0, 8.0, 4.0]);
     let start = [0.0, r.int(2, 6) as f64, r.int(1, 3) as f64];
     let goal = [12.0, r.int(2, 6) as f64, r.int(1, 3) as f64];

@@ -22,6 +22,9 @@ const INSTANTS: [RGBColor; 5] = [
     RGBColor(220, 170, 20),
 ];
 
+/// One instant: its time, each moving obstacle's outline then, and the arm's place.
+type Instant = (f64, Vec<Vec<(f64, f64)>>, (f64, f64));
+
 /// Everything the motion figure shows.
 pub struct MotionFigure {
     title: String,
@@ -29,7 +32,7 @@ pub struct MotionFigure {
     max: [f64; 3],
     statics: Vec<Vec<(f64, f64)>>,
     /// Per instant: its time and each moving obstacle's outline then.
-    instants: Vec<(f64, Vec<Vec<(f64, f64)>>, (f64, f64))>,
+    instants: Vec<Instant>,
     path: Vec<(f64, f64)>,
     start: (f64, f64),
     goal: (f64, f64),
