@@ -18,9 +18,10 @@ fw_resolve() {
 }
 
 # The firmware's binaries (firmware-example/src/bin/), flight first.
-FW_BINS="flight scenario bench f32-reference"
+FW_BINS="flight scenario bench f32-reference replan"
 
-# fw_elf BIN -> the release ELF of firmware binary BIN (flight, scenario, bench, f32-reference)
+# fw_elf BIN -> the release ELF of firmware binary BIN (flight, scenario, bench, f32-reference,
+# replan)
 fw_elf() {
     echo "$fw_target_dir/$FW_TARGET/release/$1"
 }

@@ -2,12 +2,15 @@
 # Counts guest instructions executed between spacearm_mark_begin() and
 # spacearm_mark_end() in the firmware, with the project's QEMU TCG plugin.
 #
-# Usage: scripts/fw-insn-count.sh <target> [--calibrate | --f32]
+# Usage: scripts/fw-insn-count.sh <target> [--calibrate | --f32 | --replan]
 #   target: thumbv7em-none-eabihf (m4) or thumbv7m-none-eabi (m3)
 #   (default)    the bench image (src/bin/bench.rs, the fixed-point colony).
 #   --calibrate: the bench image with feature insn-calibrate (loops of 1000, 2000, 4000
 #                iterations between markers); checks the counts are linear.
 #   --f32:       the f32-reference image (the f32 colony kernel).
+#   --replan:    the replan image (src/bin/replan.rs): the cold timed plan, the warm replan
+#                of the first update and the warm replan of the first update after the
+#                surprise (scenes/moving/crossing-fw.toml).
 # Prints: INSNS target=<t> kernel=<fixed|f32> segment=<i> what=<w> count=<n>
 #         (calibrate: one line per segment)
 set -euo pipefail
@@ -21,6 +24,7 @@ case "${2:-}" in
     "") ;;
     --calibrate) calibrate=1 ;;
     --f32) kernel=f32 ;;
+    --replan) kernel=replan ;;
     *) echo "unknown option '$2'" >&2; exit 2 ;;
 esac
 
@@ -29,6 +33,7 @@ image=bench
 features=()
 [[ $calibrate == 1 ]] && features=(--features insn-calibrate)
 [[ $kernel == f32 ]] && image=f32-reference
+[[ $kernel == replan ]] && image=replan
 fw_build "$image" "${features[@]}"
 elf="$(fw_elf "$image")"
 
@@ -53,11 +58,17 @@ if [[ $rc -ne 0 ]]; then
     echo "firmware exited with status $rc" >&2
     exit 1
 fi
-grep -E '^(MEASURED|CALIBRATE)' "$out" || true
+grep -E '^(MEASURED|CALIBRATE|REPLAN scene)' "$out" || true
 grep '^insn_count:' "$log" >&2 || { echo "plugin printed nothing" >&2; exit 1; }
 
 mapfile -t counts < <(sed -n 's/^insn_count: segment=[0-9]* count=\([0-9]*\)$/\1/p' "$log")
-if [[ $calibrate == 0 ]]; then
+if [[ $kernel == replan ]]; then
+    [[ ${#counts[@]} -eq 3 ]] || { echo "expected 3 measured segments, got ${#counts[@]}" >&2; exit 1; }
+    what=(cold-plan warm-replan-first warm-replan-after-surprise)
+    for i in 0 1 2; do
+        echo "INSNS target=$FW_TARGET kernel=fixed segment=$i what=${what[$i]} count=${counts[$i]}"
+    done
+elif [[ $calibrate == 0 ]]; then
     # Segments, as the image's MEASURED lines say: 0 load_scene of the ratio grid,
     # 1 full improved run preset=paper, 2 full improved run preset=tuned (detour grid),
     # 3 load_scene of the detour grid.

@@ -204,3 +204,58 @@ fn firmware_results_match_host_sim_and_the_expected_output_on_both_targets() {
         t0.elapsed().as_secs_f64()
     );
 }
+
+/// The replanning scenario (`bin/replan.rs`, SPEC §8) on the M4F: the closed loop against
+/// moving obstacles with a surprise, replanned warm every second on the target, must execute
+/// `host-sim simulate scenes/moving/crossing-fw.toml`'s motion bit for bit (its digest covers
+/// every executed waypoint's times and coordinates), and its lines must equal
+/// `firmware-example/expected/replan.txt`. (The M3 image, `cargo fw-replan-m3`, is left out
+/// of CI for time: the run takes about a minute of QEMU per target.)
+#[test]
+fn the_replan_image_executes_host_sims_motion_on_the_m4f() {
+    if !available("firmware_qemu") {
+        return;
+    }
+    let host_sim = build_host_sim();
+    let scene = root().join("scenes/moving/crossing-fw.toml");
+    let out = std::process::Command::new(&host_sim)
+        .arg("simulate")
+        .arg(&scene)
+        .arg("--json")
+        .output()
+        .expect("run host-sim");
+    assert!(out.status.success(), "host-sim simulate failed");
+    let host: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let target = &TARGETS[0];
+    let elf = build_image(target, "replan");
+    let (code, out) = run_semihosting(&elf, target);
+    assert_eq!(
+        code,
+        Some(0),
+        "replan: exit status {code:?}, output:\n{out}"
+    );
+    let lines: Vec<&str> = out
+        .lines()
+        .filter(|l| l.starts_with("REPLAN ") || l.starts_with("DONE "))
+        .collect();
+    assert_eq!(
+        lines,
+        expected("replan").lines().collect::<Vec<_>>(),
+        "replan: lines differ from firmware-example/expected/replan.txt"
+    );
+    let summary = lines
+        .iter()
+        .find(|l| l.contains(" executed_hash="))
+        .expect("a summary line");
+    let f = fields(summary);
+    assert_eq!(
+        f["executed_hash"],
+        host["executed_hash"].as_str().expect("hash")
+    );
+    assert_eq!(f["reached"], "true");
+    assert_eq!(host["collided"], serde_json::Value::Bool(false));
+    assert_eq!(f["replans"], host["replans"].to_string());
+    assert_eq!(f["held"], host["held"].to_string());
+    assert!(lines.iter().any(|l| l.contains("no safe plan: holding")));
+    eprintln!("firmware_qemu: replan on the M4F executes host-sim's motion ({summary})");
+}

@@ -200,6 +200,23 @@ impl<K: Kernel> CorePlanner<K> {
         self.best_path().map(|p| p.points().len())
     }
 
+    /// The loaded grid and the colony, for a loop that drives the colony itself (the timed
+    /// replans of `bin/replan.rs`): the work slot is made a colony if it is not one, and any
+    /// plan of the step-wise API is dropped (the planner is left loaded).
+    pub fn grid_and_colony(&mut self) -> Result<(&SmallGrid, &mut ColonyOf<K>), PlanError> {
+        if self.phase == Phase::NoScene {
+            return Err(PlanError::NoScene);
+        }
+        if self.colony().is_none() {
+            self.fresh_colony();
+        }
+        self.phase = Phase::Loaded;
+        match &mut self.work {
+            Work::Colony(c) => Ok((&self.grid, c)),
+            _ => Err(PlanError::NotRunning),
+        }
+    }
+
     /// Puts an idle colony into the work slot (a `memset` of zeros).
     #[inline(never)]
     fn fresh_colony(&mut self) {

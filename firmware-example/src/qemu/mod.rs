@@ -4,6 +4,7 @@
 
 pub mod measure;
 pub mod plan;
+pub mod replan;
 
 use core::fmt;
 
@@ -22,6 +23,10 @@ pub const MAX_STEPS: u32 = 100_000;
 
 /// Budgets from issue 4 and issue 16, checked by the images themselves.
 pub const PLANNER_RAM_BUDGET: usize = 48 * 1024;
+/// Planner state allowed in the replan image (issue 18): the static planner's
+/// [`PLANNER_RAM_BUDGET`] plus 4 KiB for the timed ants, the moving obstacles and the loop
+/// (64 KiB of RAM less the 8 KiB stack budget still leaves room for both).
+pub const REPLAN_RAM_BUDGET: usize = PLANNER_RAM_BUDGET + 4 * 1024;
 /// Stack high water allowed (issue 4).
 pub const STACK_BUDGET: usize = 8 * 1024;
 /// Share of the stack region that must never be used (issue 16), in percent.
@@ -143,6 +148,15 @@ macro_rules! qemu_failure_handlers {
 /// water, stack headroom, flash. With `reference` (the f32 image, which exists for counts
 /// and the f32 comparison) the planner and headroom budgets are reported, not failed.
 pub fn memory_report(planner_state: usize, reference: bool) -> Result<(), FwError> {
+    memory_report_with(planner_state, PLANNER_RAM_BUDGET, reference)
+}
+
+/// [`memory_report`] against the planner-state budget `budget`.
+pub fn memory_report_with(
+    planner_state: usize,
+    budget: usize,
+    reference: bool,
+) -> Result<(), FwError> {
     let m = memory::figures();
     hprintln!(
         "MEM text={} rodata={} data={} bss={} flash_used={} ram_static={} planner_state={}",
@@ -176,8 +190,8 @@ pub fn memory_report(planner_state: usize, reference: bool) -> Result<(), FwErro
             Err(FwError::Budget(what, got, max))
         }
     };
-    if planner_state > PLANNER_RAM_BUDGET {
-        over("planner_state", planner_state, PLANNER_RAM_BUDGET)?;
+    if planner_state > budget {
+        over("planner_state", planner_state, budget)?;
     }
     if headroom < STACK_HEADROOM_PERCENT {
         // Reported as the high water against the most the region allows.
