@@ -189,9 +189,14 @@ fn plot_files_stay_in_the_output_directory() {
         written,
         ["plots", "plots/a_b-c_d-scene.svg", "s.toml"].map(std::path::PathBuf::from)
     );
-    // The repository's scenes are all plain names (verify blesses them).
-    for e in std::fs::read_dir(root().join("scenes")).unwrap() {
-        let p = e.unwrap().path();
+    // The repository's scenes are all plain names (verify blesses them; `scenes/moving/`
+    // holds the moving scenes of `simulate`).
+    let files = ["scenes", "scenes/moving"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root().join(d)).unwrap())
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file());
+    for p in files {
         let text = std::fs::read_to_string(&p).unwrap();
         let name = text
             .lines()
