@@ -13,7 +13,7 @@ type V = Vector3<f64>;
 /// A random solid: `n` points on a squashed sphere of radius ~`size` around `c` (a frustum
 /// now and then, like the scenes').
 fn random_hull(rng: &mut Rng, c: V, size: f64) -> Vec<V> {
-    if rng.next_u64() % 3 == 0 {
+    if rng.next_u64().is_multiple_of(3) {
         let (b, t, h) = (
             size,
             size * rng.uniform(0.2, 0.8),
