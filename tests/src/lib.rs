@@ -35,6 +35,7 @@ pub mod evaluate;
 pub mod frames;
 pub mod fuzz;
 pub mod kinematics_ref;
+pub mod moving;
 pub mod qemu;
 pub mod scene_sets;
 pub mod scenes;

@@ -21,6 +21,9 @@ mod pheromone;
 mod reference_walk;
 mod restart;
 mod targets;
+mod timed;
+#[cfg(test)]
+mod timed_tests;
 #[cfg(test)]
 mod tuned_tests;
 mod walk;
@@ -34,6 +37,7 @@ pub use kernel::{Fixed, Float, Kernel, Prepared};
 pub use reference_walk::{
     Census, PlainArithmetic, PlainFixed, PlainFloat, detour_x, first_max, linear_roulette,
 };
+pub use timed::{HOLDS, TimedAnts, TimedConfig};
 
 use crate::grid::{Grid, Heuristic};
 use crate::path::{GridPath, exact_length};
@@ -321,17 +325,27 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// Records ant `a`'s path as the epoch's best when it is strictly shorter than that, and
     /// as the run's best when it is strictly shorter than that too.
     fn offer_best<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>, a: usize) {
-        let Some(&len) = self.lens.get(a) else { return };
+        self.offer(a, |moves| exact_length(grid, moves));
+    }
+
+    /// [`Self::offer_best`] with the exact figure `exact` gives for the moves of a new best;
+    /// returns whether the run's best changed. Inlined, so that the static run compiles as it
+    /// did before the timed runs shared it.
+    #[inline(always)]
+    pub(super) fn offer(&mut self, a: usize, exact: impl FnOnce(&[u8]) -> f64) -> bool {
+        let Some(&len) = self.lens.get(a) else {
+            return false;
+        };
         let shorter = |than: K::Length| len.partial_cmp(&than) == Some(core::cmp::Ordering::Less);
         // The run's best is never longer than the epoch's, so this also rules it out.
         if self.has_epoch && !shorter(self.epoch_len) {
-            return;
+            return false;
         }
         // One length for every slice below, so that the copies provably cannot mismatch
         // (`scripts/panic-check.sh`).
         let n = self.moves;
         let Some(src) = self.paths.get(a).and_then(|p| p.get(..n)) else {
-            return;
+            return false;
         };
         if let Some(dst) = self.epoch_moves.get_mut(..n) {
             dst.copy_from_slice(src);
@@ -340,16 +354,17 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         self.epoch_iter = self.iter;
         self.has_epoch = true;
         if self.has_best && !shorter(self.best_len) {
-            return;
+            return false;
         }
         let Some(dst) = self.best_moves.get_mut(..n) else {
-            return;
+            return false;
         };
         dst.copy_from_slice(src);
         self.best_len = len;
-        self.best_exact = exact_length(grid, dst);
+        self.best_exact = exact(dst);
         self.best_iter = self.iter;
         self.has_best = true;
+        true
     }
 }
 
@@ -422,6 +437,9 @@ mod tests {
             ColonyError::TooManyIterations,
             ColonyError::GridTooLarge,
             ColonyError::Stuck,
+            ColonyError::Origin,
+            ColonyError::NotTimed,
+            ColonyError::Holds,
         ] {
             assert!(!e.to_string().is_empty());
         }
