@@ -107,6 +107,13 @@ impl Frame {
         self.axes
     }
 
+    /// Whether the frame is the world frame shifted (frame `"x"`): axes the world's, no
+    /// centring. Then a world coordinate depends on one grid index only (the others add
+    /// exact zeros), which lets a grid build test bounds per axis.
+    pub fn is_world_aligned(&self) -> bool {
+        self.axes == [Vec3::x(), Vec3::y(), Vec3::z()] && self.centre == [0.0, 0.0]
+    }
+
     /// World point of grid coordinates `c` (which need not be inside the grid).
     pub fn world(&self, c: GridCoord) -> Vec3 {
         let u = f64::from(c[0]) * self.step[0];

@@ -3,7 +3,9 @@
 //! With at most [`MAX_VERTICES`] vertices a brute-force hull is the simplest thing that is
 //! obviously right and obviously bounded: every vertex triple spans a candidate plane, and the
 //! plane is a face when every vertex lies on one side of it. That is O(V⁴) = 65 536 dot
-//! products at most, once per obstacle.
+//! products at most, once per obstacle. The capacities are the caller's (`V` vertices, `F`
+//! faces): a hull of `V` vertices has at most `2V − 4` faces ([`faces_for`], Euler), which is
+//! what a firmware sizes its obstacles by.
 
 use super::{Plane, Vec3, vec3};
 use core::fmt;
@@ -12,10 +14,16 @@ use heapless::Vec;
 /// Most vertices an obstacle may have.
 pub const MAX_VERTICES: usize = 16;
 /// Most faces a hull of [`MAX_VERTICES`] vertices can have (Euler: 2V − 4).
-pub const MAX_FACES: usize = 2 * MAX_VERTICES - 4;
+pub const MAX_FACES: usize = faces_for(MAX_VERTICES);
 /// Smallest extent of an obstacle's vertices: a thousand times the hull's absolute
 /// tolerance floor (`1e-12`), below which distinct vertices would count as duplicates.
 pub const MIN_EXTENT: f64 = 1e-9;
+
+/// Most faces a convex hull of `vertices` points can have: `2V − 4` (Euler's formula with
+/// every face a triangle; coplanar vertices only merge faces). At least 4.
+pub const fn faces_for(vertices: usize) -> usize {
+    if vertices < 4 { 4 } else { 2 * vertices - 4 }
+}
 
 /// Why a vertex list is not a usable convex obstacle.
 #[non_exhaustive]
@@ -23,8 +31,8 @@ pub const MIN_EXTENT: f64 = 1e-9;
 pub enum HullError {
     /// Fewer than 4 vertices cannot enclose a volume.
     TooFewVertices,
-    /// More than [`MAX_VERTICES`] vertices.
-    TooManyVertices,
+    /// More vertices than the obstacle capacity (given).
+    TooManyVertices(u8),
     /// A coordinate is NaN or infinite.
     NonFinite,
     /// A coordinate is beyond [`super::MAX_COORDINATE`] in magnitude.
@@ -44,7 +52,7 @@ impl fmt::Display for HullError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             HullError::TooFewVertices => write!(f, "fewer than 4 vertices"),
-            HullError::TooManyVertices => write!(f, "more than {MAX_VERTICES} vertices"),
+            HullError::TooManyVertices(n) => write!(f, "more than {n} vertices (the capacity)"),
             HullError::NonFinite => write!(f, "a vertex coordinate is NaN or infinite"),
             // The bounds as text, not formatted floats: float formatting would add kilobytes
             // to the flight image (tests/tests/scene_errors.rs checks the text).
@@ -68,10 +76,10 @@ impl core::error::Error for HullError {}
 /// Builds the hull of `input` into `vertices` and `faces` (cleared first): validates, then
 /// collects the distinct supporting planes. Writing into caller storage keeps the ~1.3 KB of
 /// a hull off the stack, which matters on a microcontroller.
-pub(super) fn hull_into(
+pub(super) fn hull_into<const V: usize, const F: usize>(
     input: &[[f64; 3]],
-    vertices: &mut Vec<Vec3, MAX_VERTICES>,
-    faces: &mut Vec<Plane, MAX_FACES>,
+    vertices: &mut Vec<Vec3, V>,
+    faces: &mut Vec<Plane, F>,
 ) -> Result<(), HullError> {
     faces.clear();
     let tol = checked_vertices(input, vertices)?;
@@ -104,16 +112,17 @@ pub(super) fn hull_into(
 }
 
 /// Copies and checks the vertices; returns the hull's tolerance.
-fn checked_vertices(
+fn checked_vertices<const V: usize>(
     input: &[[f64; 3]],
-    out: &mut Vec<Vec3, MAX_VERTICES>,
+    out: &mut Vec<Vec3, V>,
 ) -> Result<f64, HullError> {
     out.clear();
+    let too_many = HullError::TooManyVertices(u8::try_from(V).unwrap_or(u8::MAX));
     if input.len() < 4 {
         return Err(HullError::TooFewVertices);
     }
-    if input.len() > MAX_VERTICES {
-        return Err(HullError::TooManyVertices);
+    if input.len() > V {
+        return Err(too_many);
     }
     if !input.iter().all(super::is_finite3) {
         return Err(HullError::NonFinite);
@@ -122,8 +131,8 @@ fn checked_vertices(
         return Err(HullError::OutOfRange);
     }
     for p in input {
-        // Cannot fail: input.len() <= MAX_VERTICES was checked above.
-        out.push(vec3(*p)).map_err(|_| HullError::TooManyVertices)?;
+        // Cannot fail: input.len() <= V was checked above.
+        out.push(vec3(*p)).map_err(|_| too_many)?;
     }
     let mut b = super::Aabb::empty();
     out.iter().for_each(|v| b.grow(v));
@@ -184,7 +193,11 @@ fn plane_is_flat(plane: &Plane, v: &[Vec3], tol: f64) -> bool {
     v.iter().all(|p| plane.signed_distance(p).abs() <= tol)
 }
 
-fn push_unique(faces: &mut Vec<Plane, MAX_FACES>, p: Plane, tol: f64) -> Result<(), HullError> {
+fn push_unique<const F: usize>(
+    faces: &mut Vec<Plane, F>,
+    p: Plane,
+    tol: f64,
+) -> Result<(), HullError> {
     let dup = faces
         .iter()
         .any(|f| f.normal.dot(&p.normal) > 1.0 - 1e-9 && (f.offset - p.offset).abs() <= tol);

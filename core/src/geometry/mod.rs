@@ -1,21 +1,26 @@
 //! Geometry layer: convex obstacles as face planes, boxes, and the exact segment test; the
 //! capsule-versus-hull distance of the arm's links.
 //!
-//! Everything here is `f64`: it runs once per scene (grid build), never in the colony's hot
-//! loop, and exactness matters more than speed because one wrong segment verdict changes the
-//! grid optimum. The exception is [`capsule`] (GJK distance), generic over the scalar because
-//! the tracker runs it every control period in its working precision.
+//! The obstacle tests are `f64`: they run once per scene (grid build), never in the colony's
+//! hot loop, and exactness matters more than speed because one wrong segment verdict changes
+//! the grid optimum. [`filter`] decides most of them in `f32` with a proven error bound (an
+//! `f32` verdict is given only when it equals the `f64` one), so that a Cortex-M4F's
+//! single-precision FPU does the bulk of a grid build. [`capsule`] (GJK distance) is generic
+//! over the scalar because the tracker runs it every control period in its working precision.
 
 mod aabb;
 pub mod capsule;
+pub mod filter;
 mod hull;
 mod polyhedron;
 mod simplex;
+mod solid;
 
 pub use aabb::Aabb;
 pub use capsule::{Capsule, CapsuleDistance, ClosestPoints, hull_distance};
-pub use hull::{HullError, MAX_FACES, MAX_VERTICES, MIN_EXTENT};
+pub use hull::{HullError, MAX_FACES, MAX_VERTICES, MIN_EXTENT, faces_for};
 pub use polyhedron::{ConvexPolyhedron, Plane};
+pub use solid::Solid;
 
 /// Largest coordinate magnitude the geometry takes (scene units). Below it no product the
 /// geometry forms (a squared norm, a cross product of differences, a tolerance) can overflow

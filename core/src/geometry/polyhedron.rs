@@ -1,7 +1,7 @@
-//! Convex polyhedra as intersections of half-spaces, and the exact closed segment test.
+//! Convex polyhedra: a vertex set, its hull's face planes and box ([`Solid`]).
 
 use super::hull::{HullError, MAX_FACES, MAX_VERTICES, hull_into};
-use super::{Aabb, Vec3};
+use super::{Aabb, Solid, Vec3};
 use heapless::Vec;
 
 /// A half-space `normal · p <= offset` with a unit outward normal.
@@ -28,29 +28,30 @@ impl Plane {
     }
 }
 
-/// A closed convex polyhedron: the convex hull of its vertices, optionally inflated.
+/// A closed convex polyhedron of at most `V` vertices and `F` faces: the convex hull of its
+/// vertices, optionally inflated. The defaults are the host's capacities; a firmware sizes
+/// them to what it uploads (`F` = [`super::faces_for`]`(V)` always suffices).
 ///
 /// Invariants (established by [`ConvexPolyhedron::from_vertices`]): at least four faces with
 /// finite unit normals, a finite bounding box that contains the whole solid.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ConvexPolyhedron {
-    vertices: Vec<Vec3, MAX_VERTICES>,
-    faces: Vec<Plane, MAX_FACES>,
-    bounds: Aabb,
+pub struct ConvexPolyhedron<const V: usize = MAX_VERTICES, const F: usize = MAX_FACES> {
+    vertices: Vec<Vec3, V>,
+    solid: Solid<F>,
 }
 
-impl ConvexPolyhedron {
+impl<const V: usize, const F: usize> ConvexPolyhedron<V, F> {
     /// A solid with no faces (it contains every point); the state before [`Self::rebuild`].
     pub const fn empty() -> Self {
         ConvexPolyhedron {
             vertices: Vec::new(),
-            faces: Vec::new(),
-            bounds: Aabb::empty(),
+            solid: Solid::empty(),
         }
     }
 
-    /// The convex hull of `vertices`; degenerate input is an error, never a silent skip.
-    pub fn from_vertices(vertices: &[[f64; 3]]) -> Result<Self, HullError> {
+    /// The convex hull of `vertices` at this type's capacities (see
+    /// [`ConvexPolyhedron::from_vertices`] for the default ones).
+    pub fn hull_of(vertices: &[[f64; 3]]) -> Result<Self, HullError> {
         let mut p = Self::empty();
         p.rebuild(vertices)?;
         Ok(p)
@@ -59,40 +60,25 @@ impl ConvexPolyhedron {
     /// Replaces this solid, in place, by the convex hull of `vertices`. On error the solid
     /// is left empty.
     pub fn rebuild(&mut self, vertices: &[[f64; 3]]) -> Result<(), HullError> {
-        let built = hull_into(vertices, &mut self.vertices, &mut self.faces);
+        let (faces, bounds) = self.solid.parts_mut();
+        let built = hull_into(vertices, &mut self.vertices, faces);
         if let Err(e) = built {
             self.vertices.clear();
-            self.faces.clear();
-            self.bounds = Aabb::empty();
+            faces.clear();
+            *bounds = Aabb::empty();
             return Err(e);
         }
-        let mut bounds = Aabb::empty();
-        self.vertices.iter().for_each(|v| bounds.grow(v));
-        self.bounds = bounds;
+        let mut b = Aabb::empty();
+        self.vertices.iter().for_each(|v| b.grow(v));
+        *bounds = b;
         Ok(())
     }
 
     /// This solid with every face pushed out by `clearance` (SPEC §2: `d <- d + clearance`).
     pub fn inflated(&self, clearance: f64) -> Self {
         let mut out = self.clone();
-        out.inflate(clearance);
+        out.solid.inflate(clearance);
         out
-    }
-
-    /// Pushes every face out by `clearance`, in place. Pushing planes out grows sharp
-    /// corners further than `clearance`, so the bounding box is recomputed from the vertices
-    /// of the inflated solid (intersections of face triples). A `clearance` that is not
-    /// finite and positive leaves the solid unchanged.
-    pub fn inflate(&mut self, clearance: f64) {
-        if !(clearance.is_finite() && clearance > 0.0) {
-            return;
-        }
-        self.faces.iter_mut().for_each(|f| f.offset += clearance);
-        let grown = Aabb {
-            min: self.bounds.min - Vec3::repeat(clearance * 1e3),
-            max: self.bounds.max + Vec3::repeat(clearance * 1e3),
-        };
-        self.bounds = self.corner_bounds().unwrap_or(grown);
     }
 
     /// The original vertices (before any inflation).
@@ -100,101 +86,37 @@ impl ConvexPolyhedron {
         &self.vertices
     }
 
+    /// The hull as a solid (faces and box).
+    pub fn solid(&self) -> &Solid<F> {
+        &self.solid
+    }
+
     /// The face planes.
     pub fn faces(&self) -> &[Plane] {
-        &self.faces
+        self.solid.faces()
     }
 
     /// A box containing the solid.
     pub fn bounds(&self) -> &Aabb {
-        &self.bounds
+        self.solid.bounds()
     }
 
     /// Closed containment: a point on the boundary is inside.
     pub fn contains(&self, p: &Vec3) -> bool {
-        self.faces.iter().all(|f| f.signed_distance(p) <= 0.0)
+        self.solid.contains(p)
     }
 
     /// Exact closed test: does segment `a`–`b` touch the solid? (Cyrus–Beck clipping.)
     pub fn intersects_segment(&self, a: &Vec3, b: &Vec3) -> bool {
-        if !self.bounds.overlaps_segment(a, b) {
-            return false;
-        }
-        self.clip::<false>(a, &(b - a), 0.0)
+        self.solid.intersects_segment(a, b)
     }
+}
 
-    /// The clip of [`ConvexPolyhedron::intersects_segment`] against the solid grown by
-    /// `margin` (face offsets `d + margin`), for the segment from `a` along `dir`, with no
-    /// box pre-test (the caller's: the smoother tests a grown box).
-    #[inline(always)]
-    pub fn touches_grown_segment(&self, a: &Vec3, dir: &Vec3, margin: f64) -> bool {
-        self.clip::<true>(a, dir, margin)
-    }
-
-    /// Cyrus–Beck: whether some `t` in `[0, 1]` has `a + t·dir` on the inner side of every
-    /// face plane, the offsets grown by `margin` when `GROWN` (a constant, so the grid build's
-    /// test adds nothing).
-    #[inline(always)]
-    fn clip<const GROWN: bool>(&self, a: &Vec3, dir: &Vec3, margin: f64) -> bool {
-        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-        for f in self.faces.iter() {
-            let offset = if GROWN { f.offset + margin } else { f.offset };
-            let num = offset - f.normal.dot(a);
-            let den = f.normal.dot(dir);
-            if den == 0.0 {
-                if num < 0.0 {
-                    return false; // parallel to the face and outside it
-                }
-                continue;
-            }
-            let t = num / den;
-            if den > 0.0 {
-                t1 = t1.min(t);
-            } else {
-                t0 = t0.max(t);
-            }
-            if t0 > t1 {
-                return false;
-            }
-        }
-        true
-    }
-
-    /// Bounding box of the vertices of the (possibly inflated) half-space intersection.
-    fn corner_bounds(&self) -> Option<Aabb> {
-        let mut b = Aabb::empty();
-        let n = self.faces.len();
-        let tol = self.bounds.tolerance();
-        for i in 0..n {
-            for j in (i + 1)..n {
-                for k in (j + 1)..n {
-                    if let Some(p) = self.corner(i, j, k) {
-                        if self.faces.iter().all(|f| f.signed_distance(&p) <= tol) {
-                            b.grow(&p);
-                        }
-                    }
-                }
-            }
-        }
-        (b.min.x <= b.max.x).then_some(Aabb {
-            min: b.min - Vec3::repeat(tol),
-            max: b.max + Vec3::repeat(tol),
-        })
-    }
-
-    /// Intersection point of three face planes, if they are independent.
-    fn corner(&self, i: usize, j: usize, k: usize) -> Option<Vec3> {
-        let (a, b, c) = (self.faces.get(i)?, self.faces.get(j)?, self.faces.get(k)?);
-        let bc = b.normal.cross(&c.normal);
-        let det = a.normal.dot(&bc);
-        if det.abs() < 1e-12 {
-            return None;
-        }
-        let p = (bc * a.offset
-            + c.normal.cross(&a.normal) * b.offset
-            + a.normal.cross(&b.normal) * c.offset)
-            / det;
-        p.iter().all(|x| x.is_finite()).then_some(p)
+impl ConvexPolyhedron {
+    /// The convex hull of `vertices` at the default capacities; degenerate input is an
+    /// error, never a silent skip.
+    pub fn from_vertices(vertices: &[[f64; 3]]) -> Result<Self, HullError> {
+        Self::hull_of(vertices)
     }
 }
 
@@ -271,9 +193,9 @@ mod tests {
     fn degenerate_input_is_a_typed_error() {
         use HullError::*;
         let flat = [[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [1., 1., 0.]];
-        assert_eq!(ConvexPolyhedron::from_vertices(&flat), Err(Coplanar));
+        assert_eq!(ConvexPolyhedron::<8, 12>::hull_of(&flat), Err(Coplanar));
         assert_eq!(
-            ConvexPolyhedron::from_vertices(&flat[..3]),
+            ConvexPolyhedron::<8, 12>::hull_of(&flat[..3]),
             Err(TooFewVertices)
         );
         let dup = [
@@ -292,7 +214,10 @@ mod tests {
         let line = [[0., 0., 0.], [1., 0., 0.], [2., 0., 0.], [3., 0., 0.]];
         assert_eq!(ConvexPolyhedron::from_vertices(&line), Err(Coplanar));
         let many = [[0.0; 3]; 17];
-        assert_eq!(ConvexPolyhedron::from_vertices(&many), Err(TooManyVertices));
+        assert_eq!(
+            ConvexPolyhedron::<16, 28>::hull_of(&many),
+            Err(TooManyVertices(16))
+        );
     }
 
     #[test]

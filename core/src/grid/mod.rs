@@ -26,6 +26,7 @@ mod offsets;
 pub(crate) use offsets::quantize_ratio;
 
 pub use crate::params::{Heuristic, MAX_OFFSETS};
+pub use build::probe::FilterCounts;
 pub use offsets::{DETOUR_CODE_PER_HALVING, LENGTH_FRAC_BITS, Offsets, detour_code};
 pub(crate) use offsets::{SLOTS, WINDOW_SPAN};
 
@@ -111,6 +112,7 @@ pub struct Grid<const P: usize, const L: usize, const W: usize> {
     masks: [[u8; 7]; L],
     eta: [u16; P],
     stats: GridStats,
+    filter: FilterCounts,
     generation: u32,
 }
 
@@ -137,6 +139,13 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
                 free: 0,
                 live: 0,
                 reachable: false,
+            },
+            filter: FilterCounts {
+                moves_filtered: 0,
+                moves_exact: 0,
+                points_filtered: 0,
+                points_exact: 0,
+                bounds_exact: 0,
             },
             generation: 0,
         }
@@ -180,6 +189,12 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
     /// Counts from the last build.
     pub fn stats(&self) -> GridStats {
         self.stats
+    }
+
+    /// How often the last build's geometric tests went to the exact `f64` test (the `f32`
+    /// filter decides the rest with the same verdict: `geometry::filter`).
+    pub fn filter_counts(&self) -> FilterCounts {
+        self.filter
     }
 
     /// Changes on every build; colonies use it to notice a rebuilt grid.

@@ -2,7 +2,9 @@
 //!
 //! A [`Scene`] can only be made by [`Scene::new_checked`], so everything downstream (frame,
 //! grid, colonies) may rely on finite numbers, a non-empty box, positive spacing, a usable
-//! window and closed convex obstacles. Capacity is in the type (`O` obstacles), as in heapless.
+//! window and closed convex obstacles. Capacity is in the type, as in heapless: `O` obstacles
+//! of at most `V` vertices and `F` faces (an obstacle of `V` vertices never needs more than
+//! [`faces_for`]`(V)`; a firmware that uploads 8-vertex obstacles keeps 12 faces each).
 
 mod error;
 mod validate;
@@ -11,23 +13,25 @@ pub use crate::params::{MAX_OBSTACLES, MainAxis, SceneParams};
 pub use error::{SceneError, SceneField};
 
 use crate::frame::Frame;
-use crate::geometry::{Aabb, ConvexPolyhedron, Vec3};
+pub use crate::geometry::faces_for;
+use crate::geometry::{Aabb, ConvexPolyhedron, MAX_FACES, MAX_VERTICES, Solid, Vec3};
 use heapless::Vec;
 
 /// One obstacle: its hull and the hull inflated by the scene's clearance.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Obstacle {
+pub struct Obstacle<const V: usize = MAX_VERTICES, const F: usize = MAX_FACES> {
     /// The convex hull of the given vertices.
-    pub shape: ConvexPolyhedron,
-    /// `shape` with every face pushed out by the clearance: what planning avoids.
-    pub inflated: ConvexPolyhedron,
+    pub shape: ConvexPolyhedron<V, F>,
+    /// `shape`'s solid with every face pushed out by the clearance: what planning avoids
+    /// (faces and box only: planning needs no vertices).
+    pub inflated: Solid<F>,
 }
 
-impl Obstacle {
+impl<const V: usize, const F: usize> Obstacle<V, F> {
     /// An obstacle with empty solids, filled in place by [`Scene::rebuild`].
-    const EMPTY: Obstacle = Obstacle {
+    const EMPTY: Self = Obstacle {
         shape: ConvexPolyhedron::empty(),
-        inflated: ConvexPolyhedron::empty(),
+        inflated: Solid::empty(),
     };
 }
 
@@ -43,18 +47,22 @@ const TRIVIAL: SceneParams = SceneParams {
     goal: [1.0, 0.0, 0.0],
 };
 
-/// A validated scene with capacity for `O` obstacles.
+/// A validated scene with capacity for `O` obstacles of at most `V` vertices and `F` faces.
 ///
 /// Invariant: every scene is valid; [`Scene::new`] is the trivial one, and the only ways to
 /// change a scene ([`Scene::new_checked`], [`Scene::rebuild`]) validate everything.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Scene<const O: usize = MAX_OBSTACLES> {
+pub struct Scene<
+    const O: usize = MAX_OBSTACLES,
+    const V: usize = MAX_VERTICES,
+    const F: usize = MAX_FACES,
+> {
     params: SceneParams,
     bounds: Aabb,
-    obstacles: Vec<Obstacle, O>,
+    obstacles: Vec<Obstacle<V, F>, O>,
 }
 
-impl<const O: usize> Scene<O> {
+impl<const O: usize, const V: usize, const F: usize> Scene<O, V, F> {
     /// The trivial valid scene (unit box, no obstacles, S = origin, G = (1, 0, 0));
     /// `const` so that a scene can live in a `static` and be [`Scene::rebuild`]t in place.
     pub const fn new() -> Self {
@@ -88,7 +96,7 @@ impl<const O: usize> Scene<O> {
         let result = self.fill(params, obstacles);
         if result.is_err() {
             self.params = TRIVIAL;
-            self.bounds = Scene::<O>::new().bounds;
+            self.bounds = Self::new().bounds;
             self.obstacles.clear();
         }
         result
@@ -108,7 +116,7 @@ impl<const O: usize> Scene<O> {
             o.shape
                 .rebuild(verts)
                 .map_err(|e| SceneError::Obstacle(idx, e))?;
-            o.inflated.clone_from(&o.shape);
+            o.inflated.clone_from(o.shape.solid());
             o.inflated.inflate(params.clearance);
         }
         self.params = params;
@@ -129,7 +137,7 @@ impl<const O: usize> Scene<O> {
     }
 
     /// The obstacles, in file order.
-    pub fn obstacles(&self) -> &[Obstacle] {
+    pub fn obstacles(&self) -> &[Obstacle<V, F>] {
         &self.obstacles
     }
 
@@ -153,7 +161,7 @@ impl<const O: usize> Scene<O> {
     }
 }
 
-impl<const O: usize> Default for Scene<O> {
+impl<const O: usize, const V: usize, const F: usize> Default for Scene<O, V, F> {
     fn default() -> Self {
         Self::new()
     }

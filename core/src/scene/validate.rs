@@ -62,7 +62,7 @@ pub(super) fn check_numbers(p: &SceneParams) -> Result<(), SceneError> {
     Ok(())
 }
 
-impl<const O: usize> Scene<O> {
+impl<const O: usize, const V: usize, const F: usize> Scene<O, V, F> {
     /// Start and goal inside the bounds, apart, and outside every inflated obstacle.
     pub(super) fn check_endpoints(&self) -> Result<(), SceneError> {
         let tol = self.tolerance();
