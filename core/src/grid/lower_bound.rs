@@ -34,25 +34,103 @@ pub(crate) fn remaining_lower_bound(
 
 /// [`remaining_lower_bound`] for `n` moves of steps `h` summing to `(dj, dk)`.
 pub(crate) fn moves_lower_bound(offsets: &Offsets, n: u32, dj: u32, dk: u32, h: [f64; 3]) -> f64 {
-    if n == 0 || offsets.count() == 0 {
-        return 0.0;
+    LowerBounds::new().bound(offsets, n, dj, dk, h)
+}
+
+/// Slots of the [`LowerBounds`] cache: a [3, 3] window has at most 18 lattice cells and
+/// triangles (larger windows may miss, which costs time, never bits). 18 × 32 B of stack.
+const CACHED: usize = 18;
+
+/// [`moves_lower_bound`] with what repeats between the points of one grid computed once:
+/// the window's half-widths and, per lattice cell of the mean step, the multipliers and the
+/// minimum over the window (the same operations in the same order: the same bits).
+pub(crate) struct LowerBounds {
+    window: Option<(u32, u32)>,
+    /// (cell key, u, v, min over the window); the key packs the cell's row and column and
+    /// the triangle ([`cell_key`]).
+    cells: [(u32, f64, f64, f64); CACHED],
+    used: usize,
+}
+
+impl LowerBounds {
+    /// An empty cache, for one grid's offsets and spacing.
+    pub(crate) const fn new() -> Self {
+        LowerBounds {
+            window: None,
+            cells: [(u32::MAX, 0.0, 0.0, 0.0); CACHED],
+            used: 0,
+        }
     }
-    let f = |a: u32, b: u32| {
-        let (y, z) = (f64::from(a) * h[1], f64::from(b) * h[2]);
-        libm::sqrt(h[0] * h[0] + y * y + z * z)
-    };
-    // The lattice cell of the mean step, kept inside the window (at its edge the mean step is
-    // the cell's upper corner), so that the plane is fitted to moves the window allows.
+
+    /// The bound of [`moves_lower_bound`]; `offsets` and `h` must be the same on every call.
+    pub(crate) fn bound(
+        &mut self,
+        offsets: &Offsets,
+        n: u32,
+        dj: u32,
+        dk: u32,
+        h: [f64; 3],
+    ) -> f64 {
+        if n == 0 || offsets.count() == 0 {
+            return 0.0;
+        }
+        // The lattice cell of the mean step, kept inside the window (at its edge the mean
+        // step is the cell's upper corner), so that the plane is fitted to moves the window
+        // allows.
+        let (wa, wb) = *self.window.get_or_insert_with(|| half_widths(offsets));
+        let qj = (dj / n).min(wa.saturating_sub(1));
+        let qk = (dk / n).min(wb.saturating_sub(1));
+        let (rj, rk) = (dj.saturating_sub(n * qj), dk.saturating_sub(n * qk));
+        let upper = rj >= rk;
+        let key = cell_key(qj, qk, upper);
+        let (u, v, g) = match self.cells.iter().find(|c| c.0 == key) {
+            Some(&(_, u, v, g)) => (u, v, g),
+            None => {
+                let (u, v) = multipliers(qj, qk, upper, h);
+                let g = window_min(offsets, u, v);
+                if let Some(slot) = self.cells.get_mut(self.used % CACHED) {
+                    *slot = (key, u, v, g);
+                }
+                self.used = self.used.wrapping_add(1);
+                (u, v, g)
+            }
+        };
+        let dual = u * f64::from(dj) + v * f64::from(dk) + f64::from(n) * g;
+        // The straight line is the continuous relaxation's bound; keep the larger.
+        let (x, y, z) = (
+            f64::from(n) * h[0],
+            f64::from(dj) * h[1],
+            f64::from(dk) * h[2],
+        );
+        dual.max(libm::sqrt(x * x + y * y + z * z))
+    }
+}
+
+/// One key per lattice cell and triangle (cells below 2^15 on each axis: windows are far
+/// smaller); `u32::MAX` is never a key.
+fn cell_key(qj: u32, qk: u32, upper: bool) -> u32 {
+    (qj & 0x7fff) << 16 | (qk & 0x7fff) << 1 | u32::from(upper)
+}
+
+/// The largest row and column steps of the window.
+fn half_widths(offsets: &Offsets) -> (u32, u32) {
     let (mut wa, mut wb) = (0u32, 0u32);
     for o in 0..offsets.count() {
         let (a, b) = offsets.step(o);
         wa = wa.max(a.unsigned_abs());
         wb = wb.max(b.unsigned_abs());
     }
-    let qj = (dj / n).min(wa.saturating_sub(1));
-    let qk = (dk / n).min(wb.saturating_sub(1));
-    let (rj, rk) = (dj.saturating_sub(n * qj), dk.saturating_sub(n * qk));
-    let (u, v) = if rj >= rk {
+    (wa, wb)
+}
+
+/// The slopes `(u, v)` of the plane through the move lengths at the corners of the upper
+/// (`upper`) or lower triangle of lattice cell `(qj, qk)`.
+fn multipliers(qj: u32, qk: u32, upper: bool, h: [f64; 3]) -> (f64, f64) {
+    let f = |a: u32, b: u32| {
+        let (y, z) = (f64::from(a) * h[1], f64::from(b) * h[2]);
+        libm::sqrt(h[0] * h[0] + y * y + z * z)
+    };
+    if upper {
         // Triangle (qj, qk), (qj+1, qk), (qj+1, qk+1).
         let u = f(qj + 1, qk) - f(qj, qk);
         (u, f(qj + 1, qk + 1) - f(qj + 1, qk))
@@ -60,18 +138,15 @@ pub(crate) fn moves_lower_bound(offsets: &Offsets, n: u32, dj: u32, dk: u32, h: 
         // Triangle (qj, qk), (qj, qk+1), (qj+1, qk+1).
         let v = f(qj, qk + 1) - f(qj, qk);
         (f(qj + 1, qk + 1) - f(qj, qk + 1), v)
-    };
+    }
+}
+
+/// `min_o (D(o) − u·a(o) − v·b(o))` over the window.
+fn window_min(offsets: &Offsets, u: f64, v: f64) -> f64 {
     let mut g = f64::INFINITY;
     for o in 0..offsets.count() {
         let (a, b) = offsets.step(o);
         g = g.min(offsets.exact(o) - u * f64::from(a) - v * f64::from(b));
     }
-    let dual = u * f64::from(dj) + v * f64::from(dk) + f64::from(n) * g;
-    // The straight line is the continuous relaxation's bound; keep the larger.
-    let (x, y, z) = (
-        f64::from(n) * h[0],
-        f64::from(dj) * h[1],
-        f64::from(dk) * h[2],
-    );
-    dual.max(libm::sqrt(x * x + y * y + z * z))
+    g
 }

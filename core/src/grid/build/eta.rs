@@ -1,9 +1,9 @@
 //! The η entry of a live point for each heuristic (pass 5), with what repeats between points
-//! computed once: `ln S` of the few safety factors below 1.
+//! computed once: the lower bound's multipliers ([`LowerBounds`]) and `ln S`.
 
 use crate::frame::{Frame, GridCoord};
 use crate::geometry::Vec3;
-use crate::grid::lower_bound::moves_lower_bound;
+use crate::grid::lower_bound::LowerBounds;
 use crate::grid::offsets::{detour_code, quantize_ratio};
 use crate::grid::{Heuristic, Offsets};
 
@@ -15,6 +15,7 @@ pub(super) struct Eta {
     goal_w: Vec3,
     h0: f64,
     q_max: f64,
+    bounds: LowerBounds,
     /// The last safety factor below 1 and its logarithm (points beside one obstacle share
     /// their few values of S).
     logs: [(u64, f64); 4],
@@ -33,6 +34,7 @@ impl Eta {
             goal_w,
             h0,
             q_max: farthest_corner(frame, &goal_w).max(h0),
+            bounds: LowerBounds::new(),
             logs: [(u64::MAX, 0.0); 4],
             next_log: 0,
         }
@@ -58,7 +60,7 @@ impl Eta {
             (Heuristic::Detour, false) => {
                 let n = self.goal[0].saturating_sub(c[0]);
                 let (dj, dk) = (self.goal[1].abs_diff(c[1]), self.goal[2].abs_diff(c[2]));
-                let lb = moves_lower_bound(offsets, n, dj, dk, frame.step());
+                let lb = self.bounds.bound(offsets, n, dj, dk, frame.step());
                 let x = self.lambda * lb / self.h0;
                 // ln 1 = +0 exactly, and x − (+0) = x: the same bits without the logarithm.
                 let x = if safety == 1.0 {
