@@ -1,16 +1,16 @@
-//! The grid build, one pass per file: free points ([`free`]), backward and forward
-//! reachability ([`reach`], [`live`]), the live bitmap and its ranks (here), masks and η
+//! The grid build, one pass per file: free points ([`free`]), backward reachability
+//! ([`reach`]), then one forward sweep for the live points, their ranks, masks and η
 //! ([`tables`], with [`window`] and [`eta`]).
 //!
 //! Every geometric question goes to the [`probe::Probe`]: culled by boxes, decided in `f32`
 //! where a proven margin allows, exactly in `f64` otherwise, so the grid is the one the exact
 //! tests give. During the build the η array doubles as the per-point flag store (free /
-//! reaches goal / live), so the build needs no memory beyond the grid itself. Segment tests
-//! are recomputed per pass instead of cached, trading build time for RAM.
+//! reaches goal / live), so the build needs no memory beyond the grid itself. The backward and
+//! the forward pass each test a move at most once; the verdicts are not cached between them,
+//! trading build time for RAM.
 
 mod eta;
 mod free;
-mod live;
 pub(crate) mod probe;
 #[cfg(test)]
 mod probe_tests;
@@ -145,9 +145,7 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
         let goal = frame.index(frame.goal()).unwrap_or(0);
         let free = free::mark(self.eta.as_mut_slice(), &ctx);
         reach::mark(self.eta.as_mut_slice(), &ctx, goal);
-        live::mark(self.eta.as_mut_slice(), &ctx, start);
-        let live = self.rank_live(points)?;
-        self.fill_tables(&ctx, goal, heuristic, lambda);
+        let live = self.fill_tables(&ctx, (start, goal), heuristic, lambda)?;
         self.filter = ctx.probe.counts();
         self.offsets.clone_from(&ctx.offsets);
         let detour = (heuristic == Heuristic::Detour).then_some(lambda);
@@ -162,31 +160,5 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
         };
         self.frame = Some(frame);
         Ok(self.stats)
-    }
-
-    /// Pass 4: the live bitmap and its rank prefix.
-    fn rank_live(&mut self, points: u32) -> Result<u32, GridError> {
-        self.live_bits.iter_mut().for_each(|w| *w = 0);
-        let mut live = 0u32;
-        for g in 0..points {
-            if Flags::get(self.eta.as_slice(), g) & LIVE != 0 {
-                if let Some(w) = self.live_bits.get_mut((g >> 5) as usize) {
-                    *w |= 1 << (g & 31);
-                }
-                live += 1;
-            }
-        }
-        if live as usize > L {
-            return Err(GridError::TooManyLivePoints {
-                needed: live,
-                capacity: L as u32,
-            });
-        }
-        let mut acc = 0u32;
-        for (bits, rank) in self.live_bits.iter().zip(self.live_rank.iter_mut()) {
-            *rank = acc;
-            acc += bits.count_ones();
-        }
-        Ok(live)
     }
 }

@@ -1,47 +1,108 @@
-//! Pass 5 of the dense grid: the move masks and η, plane by plane forwards. Plane `i`'s
-//! flags become η only after they were read, while plane `i+1`'s flags (the targets) are
-//! still intact.
+//! Passes 3-5 of the dense grid in one forward sweep, plane by plane: the live points, their
+//! ranks, their move masks and η. A plane's live set is final when the sweep reaches it (only
+//! moves from the plane before make a point live), and the next plane's once the plane is
+//! done; so every move is tested once, and a plane's masks keep only the moves to live points
+//! in a second look at the plane. A point's flags become η only after they were read, while
+//! the next plane's flags (the targets) are still intact.
 
 use super::eta::Eta;
-use super::{Ctx, LIVE, window};
-use crate::grid::{Grid, Heuristic};
+use super::{Ctx, Flags, LIVE, REACH, window};
+use crate::grid::{Grid, GridError, Heuristic};
 
 impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
+    /// Fills the live bitmap and ranks, the masks and η; returns how many points are live.
     pub(super) fn fill_tables<const O: usize, const V: usize, const F: usize>(
         &mut self,
         ctx: &Ctx<'_, O, V, F>,
-        goal: u32,
+        (start, goal): (u32, u32),
         h: Heuristic,
         lambda: f64,
-    ) {
+    ) -> Result<u32, GridError> {
+        self.live_bits.iter_mut().for_each(|w| *w = 0);
+        if Flags::get(self.eta.as_slice(), start) & REACH != 0 {
+            Flags::set(self.eta.as_mut_slice(), start, LIVE);
+        }
         let planes = ctx.frame.dims()[0];
         let mut eta = Eta::new(&ctx.frame, h, lambda);
+        let mut live = 0u32;
         for i in 0..planes {
             let slab = if i + 1 < planes { ctx.probe.slab(i) } else { 0 };
+            let first = live;
             for g in ctx.frame.plane_range(i) {
-                let flags = self.eta.get(g as usize).copied().unwrap_or(0);
-                if flags & LIVE == 0 {
-                    if let Some(e) = self.eta.get_mut(g as usize) {
-                        *e = 0;
+                if g & 31 == 0 {
+                    if let Some(r) = self.live_rank.get_mut((g >> 5) as usize) {
+                        *r = live;
                     }
+                }
+                if Flags::get(self.eta.as_slice(), g) & LIVE == 0 {
+                    Flags::put(self.eta.as_mut_slice(), g, 0);
                     continue;
                 }
+                if let Some(w) = self.live_bits.get_mut((g >> 5) as usize) {
+                    *w |= 1 << (g & 31);
+                }
                 let c = ctx.frame.coord(g);
-                let (mut mask, mut safety) = (0u64, 1.0);
-                if g != goal {
-                    safety = window::of(self.eta.as_slice(), ctx, g, c, slab, |o| mask |= 1 << o);
-                }
-                if let Some(r) = self.rank(g) {
-                    if let Some(m) = self.masks.get_mut(r as usize) {
-                        let b = mask.to_le_bytes();
-                        *m = [b[0], b[1], b[2], b[3], b[4], b[5], b[6]];
-                    }
-                }
+                let (clear, safety) = window::of(self.eta.as_mut_slice(), ctx, g, c, slab);
+                let (clear, safety) = if g == goal { (0, 1.0) } else { (clear, safety) };
+                self.put_mask(live, clear);
+                live += 1;
                 let value = eta.of(&ctx.frame, &ctx.offsets, c, safety);
-                if let Some(e) = self.eta.get_mut(g as usize) {
-                    *e = value;
-                }
+                Flags::put(self.eta.as_mut_slice(), g, value);
             }
+            self.keep_live_moves(ctx, i, first);
         }
+        for r in self
+            .live_rank
+            .iter_mut()
+            .skip(ctx.frame.len().div_ceil(32) as usize)
+        {
+            *r = live;
+        }
+        if live as usize > L {
+            return Err(GridError::TooManyLivePoints {
+                needed: live,
+                capacity: L as u32,
+            });
+        }
+        Ok(live)
+    }
+
+    /// The second look at plane `i` (whose first live point has rank `first`): its masks
+    /// keep the moves to live points of the next plane, now final.
+    fn keep_live_moves<const O: usize, const V: usize, const F: usize>(
+        &mut self,
+        ctx: &Ctx<'_, O, V, F>,
+        i: u32,
+        first: u32,
+    ) {
+        let mut r = first;
+        for g in ctx.frame.plane_range(i) {
+            if !self.live_bit(g) {
+                continue;
+            }
+            let clear = self.stored_mask(r);
+            let moves = window::live_moves(self.eta.as_slice(), ctx, g, clear);
+            self.put_mask(r, moves);
+            r += 1;
+        }
+    }
+
+    fn live_bit(&self, g: u32) -> bool {
+        self.live_bits
+            .get((g >> 5) as usize)
+            .is_some_and(|w| w >> (g & 31) & 1 == 1)
+    }
+
+    fn put_mask(&mut self, r: u32, mask: u64) {
+        if let Some(m) = self.masks.get_mut(r as usize) {
+            let b = mask.to_le_bytes();
+            *m = [b[0], b[1], b[2], b[3], b[4], b[5], b[6]];
+        }
+    }
+
+    fn stored_mask(&self, r: u32) -> u64 {
+        self.masks.get(r as usize).map_or(0, |m| {
+            u64::from_le_bytes([m[0], m[1], m[2], m[3], m[4], m[5], m[6], 0])
+        })
     }
 }

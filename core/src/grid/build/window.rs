@@ -1,21 +1,22 @@
-//! The window of one live point: its feasible moves and its safety factor, for pass 5.
+//! The window of one live point, for the forward pass: its clear moves, the live points they
+//! make, and its safety factor.
 
-use super::{Ctx, FREE, Flags, LIVE};
+use super::{Ctx, FREE, Flags, LIVE, REACH};
 use crate::frame::GridCoord;
 
-/// The window of live point `g` at `c`: calls `feasible(o)` for every offset `o` whose move
-/// is valid and lands on a live point, and returns the safety factor S = (Num − UNum) / Num
-/// over the window in the next plane (Num: window points inside the bounds; UNum: those not
-/// free or not reached by a valid move). `slab` is the plane's obstacles.
+/// The window of live point `g` at `c`, with `slab` the plane's obstacles. Marks [`LIVE`]
+/// every [`REACH`] target of a clear move; returns the clear moves to free points (bit `o`
+/// for offset `o`) and the safety factor S = (Num − UNum) / Num over the window in the next
+/// plane (Num: window points inside the bounds; UNum: those not free or not reached by a
+/// valid move). Every move is tested once.
 pub(super) fn of<Fl: Flags + ?Sized, const O: usize, const V: usize, const F: usize>(
-    flags: &Fl,
+    flags: &mut Fl,
     ctx: &Ctx<'_, O, V, F>,
     g: u32,
     c: GridCoord,
     slab: u64,
-    mut feasible: impl FnMut(usize),
-) -> f64 {
-    let (mut num, mut reached) = (0u32, 0u32);
+) -> (u64, f64) {
+    let (mut num, mut reached, mut clear) = (0u32, 0u32, 0u64);
     let mut moves = ctx.probe.at(c, slab);
     for o in 0..ctx.offsets.count() {
         let Some((t, tc)) = ctx.target(g, c, o) else {
@@ -30,13 +31,34 @@ pub(super) fn of<Fl: Flags + ?Sized, const O: usize, const V: usize, const F: us
             continue;
         }
         reached += 1;
-        if f & LIVE != 0 {
-            feasible(o);
+        clear |= 1 << o;
+        if f & REACH != 0 && f & LIVE == 0 {
+            flags.set(t, LIVE);
         }
     }
-    if num == 0 {
+    let s = if num == 0 {
         0.0
     } else {
         f64::from(reached) / f64::from(num)
+    };
+    (clear, s)
+}
+
+/// The clear moves of `clear` from `g` that land on a live point (bit `o` for offset `o`).
+pub(super) fn live_moves<Fl: Flags + ?Sized, const O: usize, const V: usize, const F: usize>(
+    flags: &Fl,
+    ctx: &Ctx<'_, O, V, F>,
+    g: u32,
+    clear: u64,
+) -> u64 {
+    let (mut bits, mut out) = (clear, 0u64);
+    while bits != 0 {
+        let o = bits.trailing_zeros();
+        bits &= bits - 1;
+        let t = g.wrapping_add_signed(ctx.offsets.delta(o as usize));
+        if flags.get(t) & LIVE != 0 {
+            out |= 1 << o;
+        }
     }
+    out
 }
