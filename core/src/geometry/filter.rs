@@ -178,8 +178,8 @@ impl<const F: usize> SolidF32<F> {
     /// Does the closed segment `a`–`b` touch the solid ([`Solid::intersects_segment`])?
     /// `va` holds the face values at `a` ([`SolidF32::values`]).
     pub fn touches(&self, a: &P32, va: &[f32; F], b: &P32, m: &Margins) -> Certain {
-        let lo = [a[0].min(b[0]), a[1].min(b[1]), a[2].min(b[2])];
-        let hi = [a[0].max(b[0]), a[1].max(b[1]), a[2].max(b[2])];
+        let lo = [min32(a[0], b[0]), min32(a[1], b[1]), min32(a[2], b[2])];
+        let hi = [max32(a[0], b[0]), max32(a[1], b[1]), max32(a[2], b[2])];
         if !self.box_may_overlap(&lo, &hi, m) {
             return Certain::No;
         }
@@ -202,6 +202,19 @@ impl<const F: usize> SolidF32<F> {
             w > at(&self.lo, k) + m.coord && w < at(&self.hi, k) - m.coord
         })
     }
+}
+
+/// The smaller of `a` and `b` (`a` when `b` is NaN), by one comparison: `f32::min` is a
+/// library call (`fminf`) on a Cortex-M4F, whose FPU has no minimum instruction.
+#[inline(always)]
+pub fn min32(a: f32, b: f32) -> f32 {
+    if b < a { b } else { a }
+}
+
+/// The larger of `a` and `b` (`a` when `b` is NaN); see [`min32`].
+#[inline(always)]
+pub fn max32(a: f32, b: f32) -> f32 {
+    if b > a { b } else { a }
 }
 
 #[inline(always)]
@@ -271,9 +284,9 @@ fn witness(va: &[f32], vb: &[f32], e: f32) -> Option<f32> {
             (true, true) => return None,
             (false, false) => {}
             // Outside at the start: inside after the crossing.
-            (true, false) => t0 = t0.max(a / (a - b)),
+            (true, false) => t0 = max32(t0, a / (a - b)),
             // Outside at the end: inside before the crossing.
-            (false, true) => t1 = t1.min(a / (a - b)),
+            (false, true) => t1 = min32(t1, a / (a - b)),
         }
     }
     if !above(t1, t0) {

@@ -18,7 +18,7 @@ use core::cell::Cell;
 
 use crate::frame::{Frame, GridCoord};
 use crate::geometry::Vec3;
-use crate::geometry::filter::{Certain, Margins, P32, SolidF32};
+use crate::geometry::filter::{Certain, Margins, P32, SolidF32, max32, min32};
 use crate::scene::Scene;
 
 /// How often the build's tests went to the exact `f64` test.
@@ -134,11 +134,23 @@ impl<'a, const O: usize, const V: usize, const F: usize> Probe<'a, O, V, F> {
         self.frame.world(c)
     }
 
-    /// Whether grid point `c` is inside the scene's bounds (the exact test's answer).
+    /// Whether grid point `c` is inside the scene's bounds (the exact test's answer): three
+    /// index comparisons on frames aligned with the world (inlined: one per move).
+    #[inline(always)]
     pub(crate) fn in_bounds(&self, c: GridCoord) -> bool {
-        if let Some(r) = self.inside {
-            return r.iter().zip(c).all(|(&(lo, hi), x)| x >= lo && x < hi);
+        match &self.inside {
+            Some([a, b, d]) => {
+                (a.0..a.1).contains(&c[0])
+                    && (b.0..b.1).contains(&c[1])
+                    && (d.0..d.1).contains(&c[2])
+            }
+            None => self.in_bounds_turned(c),
         }
+    }
+
+    /// [`Probe::in_bounds`] on a frame not aligned with the world: in `f32` where the margin
+    /// decides, exactly otherwise.
+    fn in_bounds_turned(&self, c: GridCoord) -> bool {
         let b = self.scene.bounds();
         let tol = self.scene.tolerance();
         if let Some(m) = self.margins {
@@ -210,8 +222,8 @@ impl<'a, const O: usize, const V: usize, const F: usize> Probe<'a, O, V, F> {
             }
             let p = self.point(q);
             for ((l, h), x) in lo.iter_mut().zip(hi.iter_mut()).zip(p) {
-                *l = l.min(x);
-                *h = h.max(x);
+                *l = min32(*l, x);
+                *h = max32(*h, x);
             }
         }
         let mut out = 0u64;
