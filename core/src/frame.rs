@@ -56,6 +56,10 @@ pub struct Frame {
     dims: [u32; 3],
     start: GridCoord,
     goal: GridCoord,
+    /// 1 for frame `"x"`: unit world axes, no centring ([`Frame::world`]'s short form). A
+    /// `u8`, not a `bool`: a `bool` would give `Option<Frame>` a niche, and `None` a non-zero
+    /// byte, moving a firmware's whole planner `static` from `.bss` into flash-backed `.data`.
+    aligned: u8,
 }
 
 impl Frame {
@@ -115,7 +119,28 @@ impl Frame {
     }
 
     /// World point of grid coordinates `c` (which need not be inside the grid).
+    ///
+    /// On frame `"x"` the general formula `((o + u·e0) + v·e1) + w·e2` has axes of exact ones
+    /// and zeros and offsets `u, v, w >= 0`: its products are the offsets themselves and
+    /// `+0`, and `s + (+0)` is `s` except that it turns `−0` into `+0`. So each coordinate is
+    /// `(o + 0) + its own offset`, bit for bit, in three additions instead of twelve
+    /// operations (soft `f64` on a Cortex-M; unit test `the_short_form_is_the_general_one`).
     pub fn world(&self, c: GridCoord) -> Vec3 {
+        if self.aligned == 1 {
+            let [i, j, k] = c;
+            let (u, v, w) = (
+                f64::from(i) * self.step[0],
+                f64::from(j) * self.step[1],
+                f64::from(k) * self.step[2],
+            );
+            let o = &self.origin;
+            return Vec3::new((o.x + u) + 0.0, (o.y + 0.0) + v, (o.z + 0.0) + w);
+        }
+        self.world_general(c)
+    }
+
+    /// [`Frame::world`] by the general formula.
+    fn world_general(&self, c: GridCoord) -> Vec3 {
         let u = f64::from(c[0]) * self.step[0];
         let v = (f64::from(c[1]) - self.centre[0]) * self.step[1];
         let w = (f64::from(c[2]) - self.centre[1]) * self.step[2];
@@ -191,6 +216,7 @@ fn x_frame(p: &SceneParams) -> Result<Frame, FrameError> {
         dims,
         start,
         goal,
+        aligned: 1,
     })
 }
 
@@ -238,6 +264,7 @@ fn start_goal_frame(p: &SceneParams) -> Result<Frame, FrameError> {
         dims,
         start: [0, hj, hk],
         goal: [n as u32, hj, hk],
+        aligned: 0,
     })
 }
 
@@ -291,6 +318,44 @@ mod tests {
 
     fn frame(p: SceneParams) -> Frame {
         Frame::new(Scene::<1>::new_checked(p, &[]).unwrap().params()).unwrap()
+    }
+
+    #[test]
+    fn the_short_form_is_the_general_one() {
+        let cases = [
+            ([-0.0, -0.0, -0.0], [0.1, 0.3, 0.7]),
+            ([-3.7, 1e-3, -0.0], [0.37, 1.1, 0.013]),
+            ([1e6 + 0.1, -2.5e-7, 12.0], [0.25, 0.5, 3.0]),
+        ];
+        for (min, h) in cases {
+            let p = SceneParams {
+                main_axis: MainAxis::X,
+                bounds_min: min,
+                bounds_max: [
+                    min[0] + 20.0 * h[0],
+                    min[1] + 9.0 * h[1],
+                    min[2] + 5.0 * h[2],
+                ],
+                spacing: h,
+                window: [1, 1],
+                clearance: 0.0,
+                start: min,
+                goal: [min[0] + 20.0 * h[0], min[1], min[2]],
+            };
+            let f = frame(p);
+            assert!(f.aligned == 1 && f.is_world_aligned());
+            for g in 0..f.len() {
+                let c = f.coord(g);
+                let (a, b) = (f.world(c), f.world_general(c));
+                for k in 0..3 {
+                    assert_eq!(
+                        a[k].to_bits(),
+                        b[k].to_bits(),
+                        "{min:?} {h:?} {c:?} axis {k}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
