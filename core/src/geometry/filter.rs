@@ -34,7 +34,8 @@
 //!    `2^-24 (9 M + 5 D)`. [`Margins::new`] takes `e = 2^-24 (64 M + 16 D) + E64`: more than
 //!    twice the sum.
 //! 3. **Certificates.** *Clear* (segment): a cover of `[0, 1]` by intervals, each with one
-//!    face whose `f32` value exceeds `e` at both ends; by linearity the exact value of that
+//!    face whose `f32` value exceeds `e` at both ends (one interval: one face above `e` at
+//!    both ends of the segment, the commonest case, tried first); by linearity the exact value of that
 //!    face exceeds `E64` on the whole interval, so `min φ > E64`. Or the segment's box is
 //!    apart from the solid's box by more than the coordinate error: the exact pre-test then
 //!    fails too. *Hit*: one `t` whose `f32` values are all below `−e` and whose `f32` point
@@ -183,8 +184,18 @@ impl<const F: usize> SolidF32<F> {
         if !self.box_may_overlap(&lo, &hi, m) {
             return Certain::No;
         }
+        // The face values at `b`, stopping at the first face above `e` at both ends: the
+        // commonest certificate of a clear move (one piece of the cover of step 3), found
+        // before the other faces are evaluated.
         let mut vb = [0.0f32; F];
-        let n = self.values(b, &mut vb);
+        let mut n = 0;
+        for ((slot, q), &x) in vb.iter_mut().zip(self.planes()).zip(va.iter()) {
+            *slot = value(q, b);
+            if above(x, m.value) && above(*slot, m.value) {
+                return Certain::No;
+            }
+            n += 1;
+        }
         let (va, vb) = (va.get(..n).unwrap_or(&[]), vb.get(..n).unwrap_or(&[]));
         if covered(va, vb, m.value) {
             return Certain::No;
