@@ -345,14 +345,15 @@ pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutco
                 smooth(&p.file.scene, &out.world, &config).map_err(bad)?;
             (s, 0, 1)
         } else {
-            let (s, rank) = smooth_screened::<_, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CORRIDORS>(
-                &p.file.scene,
-                &p.grid,
-                corridors.iter().map(|c| c.as_slice()),
-                &config,
-                SMOOTH_SCREEN_ROUNDS,
-            )
-            .map_err(bad)?;
+            let (s, rank) =
+                smooth_screened::<_, _, _, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CORRIDORS>(
+                    &p.file.scene,
+                    &p.grid,
+                    corridors.iter().map(|c| c.as_slice()),
+                    &config,
+                    SMOOTH_SCREEN_ROUNDS,
+                )
+                .map_err(bad)?;
             (s, rank, corridors.len())
         }
     } else {
@@ -362,7 +363,7 @@ pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutco
                 distinct.push(m);
             }
         }
-        let (s, rank) = smooth_screened::<_, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CANDIDATES>(
+        let (s, rank) = smooth_screened::<_, _, _, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CANDIDATES>(
             &p.file.scene,
             &p.grid,
             population.iter().map(Vec::as_slice),

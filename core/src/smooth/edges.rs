@@ -23,8 +23,8 @@ struct Pl {
 
 /// The best valid edge position for `x` and its `|a y| + |y b|`, if it is shorter than
 /// the current `|a x| + |x b|`.
-pub(super) fn edge_step<const O: usize>(
-    checker: &Checker<'_, O>,
+pub(super) fn edge_step<const O: usize, const V: usize, const F: usize>(
+    checker: &Checker<'_, O, V, F>,
     a: &Vec3,
     x: &Vec3,
     b: &Vec3,

@@ -182,12 +182,12 @@ fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 
 /// The segment test used while smoothing: the scene's inflated obstacles grown by `margin`,
 /// and the world bounds.
-pub(crate) struct Checker<'s, const O: usize> {
-    pub(crate) scene: &'s Scene<O>,
+pub(crate) struct Checker<'s, const O: usize, const V: usize, const F: usize> {
+    pub(crate) scene: &'s Scene<O, V, F>,
     pub(crate) margin: f64,
 }
 
-impl<const O: usize> Checker<'_, O> {
+impl<const O: usize, const V: usize, const F: usize> Checker<'_, O, V, F> {
     /// Inside the world bounds (closed, no tolerance).
     pub(crate) fn point_ok(&self, p: &Vec3) -> bool {
         p.iter().all(|c| c.is_finite()) && self.scene.bounds().contains(p, 0.0)
@@ -226,8 +226,8 @@ impl<const O: usize> Checker<'_, O> {
 /// The input must be valid: finite points inside the world bounds (with the scene
 /// tolerance) and every segment clear by [`Scene::segment_is_clear`]. The result keeps the
 /// first and last point bit for bit, is valid by the same test, and is never longer.
-pub fn smooth<const O: usize, const N: usize>(
-    scene: &Scene<O>,
+pub fn smooth<const O: usize, const V: usize, const F: usize, const N: usize>(
+    scene: &Scene<O, V, F>,
     input: &[[f64; 3]],
     config: &SmoothConfig,
 ) -> Result<Smoothed<N>, SmoothError> {
@@ -312,7 +312,10 @@ pub fn smooth<const O: usize, const N: usize>(
 }
 
 /// Validity of a world path by the scene's own exact tests.
-fn check_path<const O: usize>(scene: &Scene<O>, pts: &[[f64; 3]]) -> Result<(), SmoothError> {
+fn check_path<const O: usize, const V: usize, const F: usize>(
+    scene: &Scene<O, V, F>,
+    pts: &[[f64; 3]],
+) -> Result<(), SmoothError> {
     let tol = scene.tolerance();
     for (i, p) in pts.iter().enumerate() {
         let v = vec3(*p);

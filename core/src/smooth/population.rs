@@ -42,13 +42,15 @@ pub fn world_points<const P: usize, const L: usize, const W: usize, const N: usi
 pub fn smooth_best_of<
     'm,
     const O: usize,
+    const V: usize,
+    const F: usize,
     const P: usize,
     const L: usize,
     const W: usize,
     const N: usize,
     const K: usize,
 >(
-    scene: &Scene<O>,
+    scene: &Scene<O, V, F>,
     grid: &Grid<P, L, W>,
     candidates: impl Iterator<Item = &'m [u8]>,
     config: &SmoothConfig,
@@ -83,7 +85,7 @@ pub fn smooth_best_of<
         if pts.last() != Some(&[goal.x, goal.y, goal.z]) {
             continue;
         }
-        match smooth::<O, N>(scene, &pts, config) {
+        match smooth::<O, V, F, N>(scene, &pts, config) {
             Ok(s) => {
                 let better = best.as_ref().is_none_or(|(b, _)| s.length() < b.length());
                 if better {
@@ -106,13 +108,15 @@ pub fn smooth_best_of<
 pub fn smooth_screened<
     'm,
     const O: usize,
+    const V: usize,
+    const F: usize,
     const P: usize,
     const L: usize,
     const W: usize,
     const N: usize,
     const K: usize,
 >(
-    scene: &Scene<O>,
+    scene: &Scene<O, V, F>,
     grid: &Grid<P, L, W>,
     candidates: impl Iterator<Item = &'m [u8]>,
     config: &SmoothConfig,
@@ -122,7 +126,7 @@ pub fn smooth_screened<
         rounds: screen.min(config.rounds),
         ..*config
     };
-    let (best, rank) = smooth_best_of::<O, P, L, W, N, K>(scene, grid, candidates, &quick)?;
+    let (best, rank) = smooth_best_of::<O, V, F, P, L, W, N, K>(scene, grid, candidates, &quick)?;
     let rest = SmoothConfig {
         rounds: config.rounds.saturating_sub(quick.rounds),
         ..*config
@@ -130,6 +134,6 @@ pub fn smooth_screened<
     if rest.rounds == 0 {
         return Ok((best, rank));
     }
-    let done = smooth::<O, N>(scene, best.points(), &rest)?;
+    let done = smooth::<O, V, F, N>(scene, best.points(), &rest)?;
     Ok((done, rank))
 }

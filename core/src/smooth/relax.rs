@@ -7,8 +7,8 @@ use heapless::Vec;
 /// Splits every segment longer than `max_segment` into equal parts, as far as the capacity
 /// allows (segments are visited start to goal). A split point is only inserted when both
 /// parts pass the checker.
-pub(super) fn densify<const O: usize, const N: usize>(
-    checker: &Checker<'_, O>,
+pub(super) fn densify<const O: usize, const V: usize, const F: usize, const N: usize>(
+    checker: &Checker<'_, O, V, F>,
     pts: &mut Vec<Vec3, N>,
     max_segment: f64,
 ) {
@@ -49,8 +49,8 @@ pub(super) fn densify<const O: usize, const N: usize>(
 /// projection onto the segment `a b`, and takes the first step that keeps both segments
 /// valid, stays inside the bounds and strictly shortens `|a x| + |x b|`. A sweep that
 /// moves nothing ends the relaxation early.
-pub(super) fn relax<const O: usize, const N: usize>(
-    checker: &Checker<'_, O>,
+pub(super) fn relax<const O: usize, const V: usize, const F: usize, const N: usize>(
+    checker: &Checker<'_, O, V, F>,
     pts: &mut Vec<Vec3, N>,
     sweeps: u16,
     bisections: u8,
@@ -94,8 +94,8 @@ pub(super) fn relax<const O: usize, const N: usize>(
     }
 }
 
-fn best_step<const O: usize>(
-    checker: &Checker<'_, O>,
+fn best_step<const O: usize, const V: usize, const F: usize>(
+    checker: &Checker<'_, O, V, F>,
     a: &Vec3,
     x: &Vec3,
     b: &Vec3,

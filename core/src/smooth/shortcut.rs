@@ -13,8 +13,8 @@ use crate::geometry::Vec3;
 use heapless::Vec;
 
 /// Replaces `pts` by the shortest valid subsequence from its first to its last point.
-pub(super) fn shortcut<const O: usize, const N: usize>(
-    checker: &Checker<'_, O>,
+pub(super) fn shortcut<const O: usize, const V: usize, const F: usize, const N: usize>(
+    checker: &Checker<'_, O, V, F>,
     pts: &mut Vec<Vec3, N>,
 ) {
     let n = pts.len();

@@ -80,7 +80,7 @@ impl<K: Kernel> CorePlanner<K> {
         let Work::Smoothing(scene, points) = &self.work else {
             return Err(PlanError::NoScene);
         };
-        smooth::<SCENE_OBSTACLES, SMOOTH_WAYPOINTS>(scene, points, &SmoothConfig::new())
+        smooth::<_, _, _, SMOOTH_WAYPOINTS>(scene, points, &SmoothConfig::new())
             .map_err(PlanError::Smooth)
     }
 }
