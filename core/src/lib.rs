@@ -16,7 +16,9 @@
 //!    ([`params::SceneParams`]), the limits ([`params::MAX_OBSTACLES`], [`params::MAX_OFFSETS`])
 //!    and the one definition of every named choice (heuristic, algorithm, preset, objective,
 //!    kernel, main axis) with its name and wire code. `geometry`: convex obstacles as face
-//!    planes, clearance inflation, the exact closed segment-versus-polyhedron test, in `f64`.
+//!    planes (capacities of vertices and faces in the types), clearance inflation, the exact
+//!    closed segment-versus-polyhedron test in `f64`, and `f32` certificates of its verdicts
+//!    with a proven error bound (`geometry::filter`).
 //! 2. [`frame`]: grid coordinates ↔ world points, for planes along `x` or along S→G.
 //! 3. [`scene`]: bounds, spacing, window, clearance, start, goal and obstacles, validated
 //!    once by [`scene::Scene::new_checked`].
@@ -45,8 +47,9 @@
 //!
 //! A scene file's numbers are a [`params::SceneParams`]; [`scene::Scene::new_checked`] checks
 //! them, builds each obstacle's hull and inflated hull (`geometry`) and proves that a
-//! [`frame::Frame`] exists. [`grid::Grid::build`] walks that frame once: which points are free
-//! and live, which moves are valid (the exact segment test), and the η and per-offset tables.
+//! [`frame::Frame`] exists. [`grid::Grid::build`] walks that frame in three passes (one per file
+//! in `grid/build/`): which points are free and live, which moves are valid (the exact segment
+//! test's verdicts, mostly certified in `f32`), and the η and per-offset tables.
 //! From then on planning is table lookups: [`colony::Colony::start`] checks a
 //! [`colony::ColonyConfig`] against the grid, each [`colony::Colony::step`] walks every ant
 //! (one decision per plane: the current point's move mask, a weight per candidate, argmax or

@@ -3,17 +3,21 @@
 //! frame the link accepts always fits the planner, and raising a capacity is one edit.
 
 use spacearm_core::reference::SMALL_MOVES;
-use spacearm_core::scene::Scene;
+use spacearm_core::scene::{Scene, faces_for};
 
 /// Obstacles in one scene. A core [`Scene`] of this many obstacles must fit in the planner's
 /// work slot beside nothing else (it takes the colony's place while a scene loads, see
-/// [`crate::core_planner`]): 4 with the core's hull capacity (about 2.7 KB per obstacle).
+/// [`crate::core_planner`]): 4 of [`OBSTACLE_VERTICES`] vertices.
 pub const SCENE_OBSTACLES: usize = 4;
 
 /// Vertices of one obstacle as uploaded (the paper's frustums have 8). The planner widens them
-/// to `f64` on the stack, this many per obstacle; the core's hull takes up to
-/// [`spacearm_core::geometry::MAX_VERTICES`].
+/// to `f64` on the stack, this many per obstacle; the core's scene holds this many.
 pub const OBSTACLE_VERTICES: usize = 8;
+
+/// Faces of one obstacle's hull: the most a hull of [`OBSTACLE_VERTICES`] vertices can have
+/// (12 for 8), not the core's default for 16-vertex hulls (28): about 1.2 KB less per
+/// obstacle in the scene, and less stack in the grid build's per-obstacle `f32` faces.
+pub const OBSTACLE_FACES: usize = faces_for(OBSTACLE_VERTICES);
 
 /// Fewest vertices of one obstacle: a convex hull needs at least a tetrahedron.
 pub const MIN_VERTICES: usize = 4;
@@ -28,7 +32,10 @@ pub const PATH_POINTS: usize = SMALL_MOVES + 1;
 pub const SMOOTH_WAYPOINTS: usize = 32;
 
 /// The core scene the planner holds.
-pub type PlannerScene = Scene<SCENE_OBSTACLES>;
+pub type PlannerScene = Scene<SCENE_OBSTACLES, OBSTACLE_VERTICES, OBSTACLE_FACES>;
+
+/// The core scene of one obstacle with which the planner validates an upload.
+pub type ProbeScene = Scene<1, OBSTACLE_VERTICES, OBSTACLE_FACES>;
 
 const _: () = assert!(SCENE_OBSTACLES <= spacearm_core::scene::MAX_OBSTACLES);
 const _: () = assert!(OBSTACLE_VERTICES <= spacearm_core::geometry::MAX_VERTICES);

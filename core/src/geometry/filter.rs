@@ -160,6 +160,7 @@ impl<const F: usize> SolidF32<F> {
     }
 
     /// Is point `p` inside the solid ([`Solid::contains`])?
+    #[inline(never)] // once per point and obstacle: one copy (flash on the boards)
     pub fn contains(&self, p: &P32, m: &Margins) -> Certain {
         let mut all_inside = true;
         for q in self.planes() {

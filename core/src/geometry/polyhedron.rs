@@ -59,6 +59,9 @@ impl<const V: usize, const F: usize> ConvexPolyhedron<V, F> {
 
     /// Replaces this solid, in place, by the convex hull of `vertices`. On error the solid
     /// is left empty.
+    /// Never inlined: every scene of the same vertex and face capacities (a firmware's
+    /// one-obstacle probe and its full scene) shares one copy of the hull code.
+    #[inline(never)]
     pub fn rebuild(&mut self, vertices: &[[f64; 3]]) -> Result<(), HullError> {
         let (faces, bounds) = self.solid.parts_mut();
         let built = hull_into(vertices, &mut self.vertices, faces);

@@ -44,6 +44,8 @@ impl<const F: usize> Solid<F> {
     /// Pushing planes out grows sharp corners further than `clearance`, so the box is
     /// recomputed from the vertices of the grown solid (intersections of face triples). A
     /// `clearance` that is not finite and positive leaves the solid unchanged.
+    /// Never inlined, for the same reason as [`super::ConvexPolyhedron::rebuild`].
+    #[inline(never)]
     pub fn inflate(&mut self, clearance: f64) {
         if !(clearance.is_finite() && clearance > 0.0) {
             return;

@@ -255,6 +255,7 @@ impl Default for Offsets {
 }
 
 /// A ratio in (0, 1] as Q16, at least 1 so that a feasible move never weighs zero.
+#[inline(never)] // build time only: one copy (flash on the boards)
 pub(crate) fn quantize_ratio(x: f64) -> u16 {
     let v = libm::round(x * 65535.0);
     if v >= 65535.0 {
@@ -273,6 +274,7 @@ pub const DETOUR_CODE_PER_HALVING: u32 = 64;
 /// The log-domain code of the factor `e^(−x)` (`x >= 0` e-folds): `round(x·64/ln 2)`, modulo
 /// 2^16 (the colony only ever takes differences of nearby codes, in wrapping arithmetic), and
 /// never 0, so that 0 keeps meaning "not live" in the η table (the bump is 1/64 halving).
+#[inline(never)] // build time only: one copy (flash on the boards)
 pub fn detour_code(x: f64) -> u16 {
     let v =
         libm::round(x.max(0.0) * (f64::from(DETOUR_CODE_PER_HALVING) / core::f64::consts::LN_2));

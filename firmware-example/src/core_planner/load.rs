@@ -9,7 +9,7 @@ use spacearm_core::reference::{SMALL_MOVES, SMALL_POINTS};
 use spacearm_core::scene::{Scene, SceneError, SceneParams};
 
 use super::{CorePlanner, Phase, PlanError, Work};
-use crate::capacity::{OBSTACLE_VERTICES, PlannerScene, SCENE_OBSTACLES};
+use crate::capacity::{OBSTACLE_VERTICES, PlannerScene, ProbeScene, SCENE_OBSTACLES};
 use crate::decimal::widen;
 use crate::protocol::{ObstacleMsg, SceneMsg};
 
@@ -46,7 +46,7 @@ pub(super) fn widen_vertices(o: &ObstacleMsg) -> Vertices {
 /// Validates a wire scene without keeping it (see `load_scene`) and returns its core
 /// numbers: the numbers, endpoints and frame with no obstacles, the grid size against the
 /// capacities, then each obstacle alone. Hull and endpoint checks are per obstacle, so this
-/// covers the full scene's. The probe is a `Scene<1>` (about 2.8 KB) rebuilt in place on the
+/// covers the full scene's. The probe is a [`ProbeScene`] (about 1.2 KB) rebuilt in place on the
 /// stack; not inlined, so it is gone from the stack before the grid build runs.
 #[inline(never)]
 fn validate(msg: &SceneMsg) -> Result<SceneParams, PlanError> {
@@ -54,7 +54,7 @@ fn validate(msg: &SceneMsg) -> Result<SceneParams, PlanError> {
         return Err(PlanError::TooManyObstacles);
     }
     let params = scene_params(msg);
-    let mut probe = Scene::<1>::new();
+    let mut probe = ProbeScene::new();
     probe.rebuild(params, &[]).map_err(PlanError::Scene)?;
     let frame = Frame::new(probe.params()).map_err(|e| PlanError::Scene(e.into()))?;
     let moves = frame.dims()[0] as usize - 1;

@@ -3,7 +3,6 @@ use super::*;
 use crate::paper::paper_scene;
 use crate::protocol::{Algorithm, Heuristic, Preset};
 use spacearm_core::colony::Float;
-use spacearm_core::scene::Scene;
 use spacearm_core::smooth::{SmoothConfig, smooth};
 
 /// Starts an improved plan with `seed` and `preset` and steps it to the end.
@@ -20,7 +19,7 @@ fn plan_to_end(p: &mut CorePlanner<Fixed>, seed: u64, preset: Preset) -> PlanReq
 
 /// The core's own scene for an uploaded one (what the host would load).
 fn core_scene(scene: &SceneMsg) -> std::boxed::Box<PlannerScene> {
-    let mut core_scene = std::boxed::Box::new(Scene::<SCENE_OBSTACLES>::new());
+    let mut core_scene = std::boxed::Box::new(PlannerScene::new());
     let verts: std::vec::Vec<Vertices> = scene.obstacles.iter().map(widen_vertices).collect();
     let refs: std::vec::Vec<&[[f64; 3]]> = verts.iter().map(|v| v.as_slice()).collect();
     core_scene.rebuild(scene_params(scene), &refs).unwrap();

@@ -209,6 +209,7 @@ impl<'a, const O: usize, const V: usize, const F: usize> Probe<'a, O, V, F> {
 
     /// The obstacles of `among` whose box may meet the box of the grid points spanned by the
     /// index corners `c` (the box of a parallelepiped is the box of its eight corners).
+    #[inline(never)] // once per point: one copy, not one per caller (flash on the boards)
     fn overlapping(&self, among: u64, c: [GridCoord; 2]) -> u64 {
         let Some(m) = self.margins else { return among };
         let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
