@@ -231,9 +231,14 @@ fn the_flight_loop_plans_over_its_uart_like_host_sim() {
             panic!("{label}: replies {got:?}");
         };
         assert_eq!(ack.state, PlanState::Planning, "{label}: {ack:?}");
-        assert_eq!(
-            ack.overruns, 1,
-            "{label}: the grid build overran its period: {ack:?}"
+        // The grid build is the one long call: QEMU's SysTick follows the host's clock, so
+        // whether the build (54 M instructions on the M4F since the f32 certificates) runs past
+        // its 10 ms period depends on the host; either way the schedule counts it at most once
+        // (the deadlines it passed are skipped, not each counted).
+        let build = ack.overruns;
+        assert!(
+            build <= 1,
+            "{label}: the grid build overran more than one period: {ack:?}"
         );
         assert_eq!(
             format!("{:016x}", w.hash),
@@ -257,7 +262,7 @@ fn the_flight_loop_plans_over_its_uart_like_host_sim() {
             "{label}: one slice per iteration: {done:?}"
         );
         assert_eq!(
-            done.overruns, 1,
+            done.overruns, build,
             "{label}: no colony iteration overran: {done:?}"
         );
         assert_eq!(done.best_length, Some(w.length));
@@ -282,7 +287,7 @@ fn the_flight_loop_plans_over_its_uart_like_host_sim() {
         assert_eq!(s.last_error, FrameError::BadCrc.code(), "{label}: {s:?}");
         assert_eq!(
             (s.state, s.steps, s.overruns),
-            (PlanState::Done, 100, 1),
+            (PlanState::Done, 100, build),
             "{label}"
         );
 
@@ -298,7 +303,7 @@ fn the_flight_loop_plans_over_its_uart_like_host_sim() {
         let high_water = region - untouched;
         let headroom = 100 * untouched / region;
         eprintln!(
-            "firmware_flight: {label}: plan over the UART = host-sim, overruns = 1 (the grid \
+            "firmware_flight: {label}: plan over the UART = host-sim, overruns = {build} (the grid \
              build); STACK high_water={high_water} region={region} headroom={headroom}% in {:.1} s",
             t0.elapsed().as_secs_f64()
         );
