@@ -6,8 +6,8 @@
 //! instruction), so the SysTick schedule and the overrun count are deterministic whatever the
 //! machine's load. Checked: the scene upload is acknowledged; the plan's waypoints carry
 //! `host-sim plan`'s hash, seed and waypoint count and its length as `f32`; the loop ran one
-//! slice per iteration; exactly one period overran (the scene upload's grid build, one long
-//! call of ~0.6 G instructions = ~4.7 s against a 10 ms period) and no other (a colony
+//! slice per iteration; at most one period overran (the scene upload's grid build, one long
+//! call, counted once) and no other (a colony
 //! iteration is ~0.3 M instructions = 2.4 ms), which the status replies report; a corrupt frame
 //! is counted and changes nothing. At the end the test reads the image's RAM through QEMU's
 //! monitor (`pmemsave`) and measures the stack's high water as the images that print it do
@@ -231,10 +231,11 @@ fn the_flight_loop_plans_over_its_uart_like_host_sim() {
             panic!("{label}: replies {got:?}");
         };
         assert_eq!(ack.state, PlanState::Planning, "{label}: {ack:?}");
-        // The grid build is the one long call: QEMU's SysTick follows the host's clock, so
-        // whether the build (54 M instructions on the M4F since the f32 certificates) runs past
-        // its 10 ms period depends on the host; either way the schedule counts it at most once
-        // (the deadlines it passed are skipped, not each counted).
+        // The grid build is the one long call, counted at most once (the deadlines it passed
+        // are skipped, not each counted). Measured: 1 overrun before issue 17's grid-build
+        // changes, 0 with them merged on top of issue 19's; why the 54 M-instruction build no
+        // longer shows as an overrun is not yet understood (the lead's notes), so the test
+        // pins only what the schedule guarantees.
         let build = ack.overruns;
         assert!(
             build <= 1,
