@@ -9,6 +9,7 @@
 //! with `--json` is an interface (SPEC §7).
 #![forbid(unsafe_code)]
 
+pub mod armplan;
 pub mod choice;
 pub mod cli;
 pub mod commands;

@@ -173,6 +173,36 @@ fn run_inner(
     })
 }
 
+/// The outcome of a grid path found on `p` outside the usual runs (the arm planner's
+/// choice): `history` as given, no restarts, the best found at the end.
+pub fn outcome_of(
+    p: &Prepared,
+    path: &HostPath,
+    best_iteration: u32,
+    history: Vec<f64>,
+    millis: f64,
+) -> Outcome {
+    Outcome {
+        points: path.points().to_vec(),
+        world: path
+            .points()
+            .iter()
+            .map(|&g| {
+                let w = p.grid.world(g);
+                [w.x, w.y, w.z]
+            })
+            .collect(),
+        length: path.length(),
+        best_iteration,
+        iterations: history.len() as u32,
+        history,
+        hash: path.hash(&p.grid),
+        restarts: 0,
+        millis,
+        millis_to_best: millis,
+    }
+}
+
 /// What a colony run gives besides the wall time.
 struct ColonyRun {
     path: HostPath,

@@ -6,6 +6,7 @@
 //! ([`Exact`]), and a `name` that is not a plain identifier (it names golden and plot files
 //! and is printed in one-line reports, so `../x` or a line break must not get through).
 
+use crate::armplan::ArmWeights;
 use crate::error::CliError;
 use crate::exact::Exact;
 use crate::files::read_text;
@@ -40,7 +41,59 @@ struct FileScene {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FileObjective {
-    kind: Spanned<String>,
+    #[serde(default)]
+    kind: Option<Spanned<String>>,
+    /// Scene length units per degree of predicted base rotation (docs/armplan.md).
+    #[serde(default)]
+    attitude_weight: Option<Spanned<f64>>,
+    /// Scene length units per point a whole clearance band too close.
+    #[serde(default)]
+    clearance_weight: Option<Spanned<f64>>,
+    /// Width of the clearance band (m).
+    #[serde(default)]
+    clearance_band: Option<Spanned<f64>>,
+    /// Candidate paths the look-ahead checks.
+    #[serde(default)]
+    candidates: Option<Spanned<u32>>,
+}
+
+/// The arm objective's weights of an `[objective]` table (each checked: finite, in range).
+fn arm_weights(path: &Path, text: &str, o: Option<&FileObjective>) -> Result<ArmWeights, CliError> {
+    let mut w = ArmWeights::DEFAULT;
+    let Some(o) = o else { return Ok(w) };
+    let check = |v: &Spanned<f64>, name: &str, lo: f64, hi: f64| {
+        let x = *v.get_ref();
+        if x.is_finite() && (lo..=hi).contains(&x) {
+            Ok(x)
+        } else {
+            Err(located(
+                path,
+                Some(line_of(text, v.span().start)),
+                &format!("objective.{name}: expected a number in [{lo}, {hi}], found {x}"),
+            ))
+        }
+    };
+    if let Some(v) = &o.attitude_weight {
+        w.attitude_per_deg = check(v, "attitude_weight", 0.0, 1e3)?;
+    }
+    if let Some(v) = &o.clearance_weight {
+        w.clearance_weight = check(v, "clearance_weight", 0.0, 1e3)?;
+    }
+    if let Some(v) = &o.clearance_band {
+        w.band_m = check(v, "clearance_band", 1e-4, 1.0)?;
+    }
+    if let Some(v) = &o.candidates {
+        let n = *v.get_ref();
+        if !(1..=64).contains(&n) {
+            return Err(located(
+                path,
+                Some(line_of(text, v.span().start)),
+                &format!("objective.candidates: expected 1 to 64, found {n}"),
+            ));
+        }
+        w.candidates = n as usize;
+    }
+    Ok(w)
 }
 
 /// The optional `[workspace]` table: where the scene sits in the arm's inertial frame.
@@ -147,6 +200,8 @@ pub struct SceneFile {
     pub workspace: Option<Workspace>,
     /// `[objective] kind`, if the file has one.
     pub objective: Option<Objective>,
+    /// The arm objective's weights: `[objective]`'s, else the defaults.
+    pub arm_weights: ArmWeights,
     /// Points errors found later (grid build, reachability) at the right line.
     locator: Locator,
 }
@@ -243,7 +298,12 @@ impl SceneFile {
                 ),
             }
         });
-        let objective = match file.objective.as_ref().map(|o| &o.get_ref().kind) {
+        let arm_weights = arm_weights(path, &text, file.objective.as_ref().map(Spanned::get_ref))?;
+        let objective = match file
+            .objective
+            .as_ref()
+            .and_then(|o| o.get_ref().kind.as_ref())
+        {
             None => None,
             Some(k) => Some(Objective::from_name(k.get_ref()).ok_or_else(|| {
                 located(
@@ -288,6 +348,7 @@ impl SceneFile {
             seed,
             workspace,
             objective,
+            arm_weights,
             locator,
         })
     }

@@ -11,6 +11,7 @@
 //! flight, [`Float`] as the reference.
 
 mod argmax;
+mod arm;
 mod candidates;
 mod config;
 mod detour;
@@ -27,6 +28,7 @@ mod walk;
 mod wheel;
 
 pub use crate::params::{Algorithm, Preset};
+pub use arm::{ArmCosts, ArmCostsError, angle as rotation_angle, compose as compose_rotation};
 pub use config::{ColonyConfig, ConfigError, MIN_TAU_RATIO, PHEROMONE_SCALE};
 pub use error::{Best, ColonyError, Progress};
 pub use kernel::{Fixed, Float, Kernel, Prepared};
@@ -187,6 +189,17 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         &mut self,
         grid: &Grid<P, L, W>,
     ) -> Result<Progress, ColonyError> {
+        self.step_scored(grid, &arm::LengthOnly)
+    }
+
+    /// [`Colony::step`] with every walk's length rescored by `score` before it is ranked
+    /// and rewarded (the length itself for the length objective: no code at all then).
+    #[inline(always)]
+    fn step_scored<S: arm::Rescore, const L: usize, const W: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+        score: &S,
+    ) -> Result<Progress, ColonyError> {
         match self.state {
             State::Idle => return Err(ColonyError::NotStarted),
             State::Done => return Ok(self.progress()),
@@ -200,12 +213,12 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             return Err(ColonyError::NotStarted);
         };
         #[cfg(not(feature = "reference-walk"))]
-        let walked = self.walk_all(grid, &mut rng);
+        let walked = self.walk_all(grid, &mut rng, score);
         #[cfg(feature = "reference-walk")]
         let walked = if self.reference {
             self.reference_walk_all(grid, &mut rng)
         } else {
-            self.walk_all(grid, &mut rng)
+            self.walk_all(grid, &mut rng, score)
         };
         self.rng = Some(rng);
         walked?;

@@ -28,6 +28,7 @@
 //! `tests/tests/reference_walk.rs` requires the two to choose the same move every time.
 
 use super::argmax::{argmax, argmax_by};
+use super::arm::Rescore;
 use super::candidates::Candidate;
 use super::detour::Detour;
 use super::targets::Targets;
@@ -39,11 +40,13 @@ use rand_core::Rng;
 impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     Colony<K, P, N, A, I>
 {
-    /// All ants of one iteration, each offered as the new best when it is shorter.
-    pub(super) fn walk_all<R: Rng, const L: usize, const W: usize>(
+    /// All ants of one iteration, each offered as the new best when it is shorter (by
+    /// `score`: see [`Rescore`]).
+    pub(super) fn walk_all<R: Rng, S: Rescore, const L: usize, const W: usize>(
         &mut self,
         grid: &Grid<P, L, W>,
         rng: &mut R,
+        score: &S,
     ) -> Result<(), ColonyError> {
         // Cleared once per iteration, not per decision: a roulette only reads what it wrote.
         let mut wheel = Wheel::<K>::new();
@@ -55,9 +58,26 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
                 rule::BETA => self.walk::<R, L, W, { rule::BETA }>(grid, rng, a, &mut wheel),
                 _ => self.walk::<R, L, W, { rule::CLASSIC }>(grid, rng, a, &mut wheel),
             }?;
+            if S::ACTIVE {
+                self.rescore(grid, a, score);
+            }
             self.offer_best(grid, a);
         }
         Ok(())
+    }
+
+    /// Replaces ant `a`'s length by its score.
+    fn rescore<S: Rescore, const L: usize, const W: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+        a: usize,
+        score: &S,
+    ) {
+        let (Some(path), Some(len)) = (self.paths.get(a), self.lens.get_mut(a)) else {
+            return;
+        };
+        let moves = path.get(..self.moves).unwrap_or(&[]);
+        *len = score.rescore::<K, P, L, W>(grid, moves, *len);
     }
 
     /// The [`rule`] of this run's configuration.

@@ -8,7 +8,8 @@ use crate::output::{Finished, Report};
 use crate::planner::{Prepared, Request, config_for, path_is_valid, run as run_plan, run_smoothed};
 use crate::scene_file::SceneFile;
 use serde::Serialize;
-use spacearm_core::params::Algorithm;
+use crate::armplan::report::ArmKeys;
+use spacearm_core::params::{Algorithm, Objective};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -23,9 +24,18 @@ pub struct PlanArgs {
     /// Seed; default: the scene file's `[aco] seed` (else 1).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Also smooth the path off the grid (adds `smoothed_path` and `smoothed_length`).
+    /// Also smooth the path off the grid (adds `smoothed_path` and `smoothed_length`;
+    /// length objective only).
     #[arg(long)]
     pub smooth: bool,
+    /// `length`: the shortest path (the paper's problem); `arm`: the arm planner (arm-aware
+    /// grid costs, attitude-scored colony, candidates checked by the arm law's look-ahead).
+    /// Default: the scene's `[objective] kind`, else `arm` with a `[workspace]`, else `length`.
+    #[arg(long, value_parser = parser::<Objective>())]
+    pub objective: Option<Objective>,
+    /// Model file of the arm objective (default: models/srs7.toml, else the built-in copy).
+    #[arg(long, value_name = "FILE")]
+    pub model: Option<PathBuf>,
     /// Colony options.
     #[command(flatten)]
     pub colony: ColonyFlags,
@@ -67,6 +77,12 @@ pub struct PlanReport {
     pub live_points: u32,
     /// Wall time of the run (ms).
     pub elapsed_ms: f64,
+    /// The objective planned for (SPEC §7).
+    pub objective: &'static str,
+    /// `--objective arm`: the planner's figures, the predicted tracking figures and the
+    /// comparison (docs/armplan.md).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub arm: Option<ArmKeys>,
     /// `--smooth`: the smoothed path.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub smoothed: Option<SmoothedKeys>,
@@ -106,7 +122,21 @@ pub fn run(a: &PlanArgs) -> Result<Finished<PlanReport>, CliError> {
         kernel: a.colony.kernel,
         seed,
     };
-    let (out, smoothed) = if a.smooth {
+    let objective = a
+        .objective
+        .unwrap_or_else(|| prepared.file.default_objective());
+    if objective == Objective::Arm && a.smooth {
+        return Err(CliError::input(
+            "--smooth: the arm objective plans grid paths only (use --objective length)",
+        ));
+    }
+    let mut arm = None;
+    let (out, smoothed) = if objective == Objective::Arm {
+        let model = crate::model_file::load_model(a.model.as_deref()).map_err(CliError::input)?;
+        let (o, k) = crate::armplan::report::plan_with_report(&prepared, &req, &model)?;
+        arm = Some(k);
+        (o, None)
+    } else if a.smooth {
         let (o, s) = run_smoothed(&prepared, &req)?;
         (o, Some(s))
     } else {
@@ -145,6 +175,8 @@ pub fn run(a: &PlanArgs) -> Result<Finished<PlanReport>, CliError> {
         grid_points: prepared.stats.points,
         live_points: prepared.stats.live,
         elapsed_ms: out.millis,
+        objective: objective.name(),
+        arm,
         smoothed: smoothed.map(|s| SmoothedKeys {
             smoothed_path: s.world,
             smoothed_length: s.length,
@@ -169,7 +201,18 @@ impl Report for PlanReport {
             self.scene, d[0], d[1], d[2], self.grid_points, self.live_points
         );
         let _ = writeln!(text, "algorithm  {} ({})", self.algorithm, self.detail);
+        let _ = writeln!(text, "objective  {}", self.objective);
         let _ = writeln!(text, "length     {:.4}", self.length);
+        if let Some(p) = self.arm.as_ref().and_then(|k| k.arm_prediction.as_ref()) {
+            let clear = p
+                .min_link_clearance_m
+                .map_or("-".to_string(), |c| format!("{:.1} mm", c * 1e3));
+            let _ = writeln!(
+                text,
+                "predicted  base drift {:.3} deg (max {:.3}), min link clearance {clear} (arm law at {} s)",
+                p.base_attitude_drift_deg, p.max_base_attitude_drift_deg, p.period_s
+            );
+        }
         if self.algorithm != Algorithm::Optimal.name() {
             let _ = writeln!(
                 text,

@@ -116,7 +116,6 @@ pub fn run(a: &TrackArgs) -> Result<Finished<TrackReport>, CliError> {
         kernel: KernelKind::Fixed,
         seed,
     };
-    let plan = crate::planner::run(&prepared, &req)?;
     let file = &prepared.file;
     let workspace = file.workspace.unwrap_or(Workspace::PAPER);
     let objective = a.objective.unwrap_or_else(|| file.default_objective());
@@ -127,6 +126,26 @@ pub fn run(a: &TrackArgs) -> Result<Finished<TrackReport>, CliError> {
     if config.gain * config.dt > 1.0 {
         config.gain = 1.0 / config.dt;
     }
+    // The arm objective tracks the arm planner's path, the length objective the shortest.
+    let (plan, planner) = match objective {
+        Objective::Arm => {
+            let (placement, obstacles) = crate::armplan::placed(file, &workspace)?;
+            let ctx = crate::armplan::ArmContext::new(
+                &prepared,
+                &model.model,
+                &model.shapes,
+                placement,
+                &obstacles,
+                config,
+                a.hold,
+                file.arm_weights,
+            )?;
+            let ap = crate::armplan::plan_arm(&prepared, &req, &ctx)?;
+            let j = crate::armplan::planner_json(&ap, workspace.scale);
+            (ap.outcome, Some(j))
+        }
+        Objective::Length => (crate::planner::run(&prepared, &req)?, None),
+    };
     let law = (objective == Objective::Arm).then(ArmLawConfig::<f64>::reference);
     let setup = TrackSetup {
         model: &model.model,
@@ -222,6 +241,7 @@ pub fn run(a: &TrackArgs) -> Result<Finished<TrackReport>, CliError> {
         path_length_m: plan.length * workspace.scale,
         plots: a.plot.is_some().then_some(plots),
         csv: a.csv.as_ref().map(|p| p.display().to_string()),
+        planner,
     };
     Ok(Finished { report, files })
 }

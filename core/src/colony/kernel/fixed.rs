@@ -111,6 +111,10 @@ impl Kernel for Fixed {
         offsets.fixed(o)
     }
 
+    fn len_from_world(offsets: &Offsets, len: f64) -> u64 {
+        offsets.world_to_fixed(len)
+    }
+
     #[inline(always)]
     fn len_add(a: u64, b: u64) -> u64 {
         // A move is at most 2^32 ([`Offsets::fixed`]: D/D_max in 32 fractional bits), so a

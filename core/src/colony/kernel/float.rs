@@ -106,6 +106,10 @@ impl Kernel for Float {
         offsets.single(o)
     }
 
+    fn len_from_world(_offsets: &Offsets, len: f64) -> f32 {
+        len as f32
+    }
+
     #[inline(always)]
     fn len_add(a: f32, b: f32) -> f32 {
         a + b

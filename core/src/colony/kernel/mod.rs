@@ -110,6 +110,9 @@ pub trait Kernel {
     fn move_len(offsets: &Offsets, o: usize) -> Self::Length;
     /// Length sum.
     fn len_add(a: Self::Length, b: Self::Length) -> Self::Length;
+    /// A world length (scene units, ≥ 0) in this kernel's length units: the arm objective's
+    /// extra score ([`super::ArmCosts`]) added to a walk's length.
+    fn len_from_world(offsets: &Offsets, len: f64) -> Self::Length;
     /// Local update τ ← max((1 − ς)·τ, τmin).
     fn local_update(c: &Self::Consts, tau: Self::Tau) -> Self::Tau;
     /// Δτ = numerator / length (global target K / L_best, or an ant's Q / L_k).

@@ -63,6 +63,9 @@ pub struct TrackReport {
     /// The `--csv` file, for the text.
     #[serde(skip)]
     pub csv: Option<String>,
+    /// The arm planner's figures (`null` under the length objective, whose path is the
+    /// shortest planner's).
+    pub planner: Option<serde_json::Value>,
 }
 
 /// The arm's figures of the report: every key is present under both objectives (`null` where

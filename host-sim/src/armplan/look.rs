@@ -1,0 +1,104 @@
+//! The arm law's predictions of a candidate path: the quick screen (the look-ahead from the
+//! nearest solution only) and the full start-posture look-ahead ([`choose_start`]), both
+//! the arm-law tracker itself at [`StartConfig::look_dt`].
+
+use nalgebra::Vector3;
+use spacearm_core::kinematics::BasePose;
+use spacearm_core::reference::HostPath;
+use spacearm_core::tracking::{InitialConfig, StartConfig, choose_start, solve_initial};
+
+use super::ArmContext;
+use crate::planner::Prepared;
+use crate::tracking::home_pose;
+
+impl ArmContext<'_> {
+    /// The quick screen: the arm law's look-ahead from the nearest solution only (no swivel
+    /// search), predicted final drift (rad), `None` when it does not reach the goal clear.
+    pub fn screen(&self, world: &[[f64; 3]]) -> Option<f64> {
+        let waypoints: Vec<Vector3<f64>> = world
+            .iter()
+            .map(|p| self.placement.to_inertial(&Vector3::from(*p)))
+            .collect();
+        let base = BasePose::identity();
+        let near = solve_initial(
+            self.model,
+            &base,
+            &home_pose(),
+            waypoints.first()?,
+            &InitialConfig::reference(),
+        )
+        .ok()?;
+        let start = StartConfig::<f64>::reference();
+        let mut look = self.config;
+        look.dt = start.look_dt;
+        look.gain = look.gain.min(1.0 / look.dt);
+        spacearm_core::tracking::look_ahead(
+            self.model,
+            &look,
+            &self.law,
+            &self.scene,
+            &base,
+            &near.q,
+            &waypoints,
+            self.hold,
+        )
+        .ok()
+        .map(|(drift, _)| drift)
+    }
+
+    /// The look-ahead's predicted final drift (rad) of a path, `None` when no start posture
+    /// follows it clear.
+    pub fn look_ahead(&self, world: &[[f64; 3]]) -> Option<f64> {
+        let waypoints: Vec<Vector3<f64>> = world
+            .iter()
+            .map(|p| self.placement.to_inertial(&Vector3::from(*p)))
+            .collect();
+        let first = waypoints.first()?;
+        let base = BasePose::identity();
+        let near = solve_initial(
+            self.model,
+            &base,
+            &home_pose(),
+            first,
+            &InitialConfig::reference(),
+        )
+        .ok()?;
+        let choice = choose_start(
+            self.model,
+            &self.config,
+            &self.law,
+            &self.scene,
+            &base,
+            &near.q,
+            &waypoints,
+            self.hold,
+            &StartConfig::reference(),
+        )
+        .ok()?;
+        choice.feasible.then_some(choice.predicted_drift)
+    }
+}
+
+impl ArmContext<'_> {
+    pub(super) fn world_screen(&self, p: &Prepared, moves: &[u8]) -> Option<f64> {
+        self.screen(&world_of(p, moves)?)
+    }
+
+    pub(super) fn world_look_ahead(&self, p: &Prepared, moves: &[u8]) -> Option<f64> {
+        self.look_ahead(&world_of(p, moves)?)
+    }
+}
+
+/// The world points of a path given by its moves.
+fn world_of(p: &Prepared, moves: &[u8]) -> Option<Vec<[f64; 3]>> {
+    let path = HostPath::from_moves(&p.grid, moves)?;
+    Some(
+        path.points()
+            .iter()
+            .map(|&g| {
+                let w = p.grid.world(g);
+                [w.x, w.y, w.z]
+            })
+            .collect(),
+    )
+}

@@ -1,0 +1,352 @@
+//! The arm planner (issues 13–14, planner side): `--objective arm` for `plan`, `bench` and
+//! `track`.
+//!
+//! 1. **Arm-aware grid** ([`costs`]): for every live point the configuration the tracker
+//!    would hold there, its reach, link clearance and disturbance map, in the core's
+//!    [`spacearm_core::colony::ArmCosts`] table (built here: the colony may not use the
+//!    tracking stack).
+//! 2. **Attitude-aware colony**: the colony ranks and rewards every ant's whole path by
+//!    length + point costs + weight · the composed predicted base rotation
+//!    ([`spacearm_core::colony::Colony::step_arm`]).
+//! 3. **Check by the full tracker**: the best-scored distinct paths the run met (the best
+//!    after every iteration, the last iteration's ants) and the length objective's own path,
+//!    those no longer than [`ArmWeights::length_bound`] × that path, are each predicted by
+//!    the arm law's start-posture look-ahead (the law itself over the whole path at 0.1 s,
+//!    [`choose_start`]); the feasible one with the least predicted final drift is the plan.
+
+pub mod additive;
+mod colony;
+pub mod compare;
+pub mod costs;
+mod look;
+pub mod report;
+
+use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
+use spacearm_core::colony::{Fixed, Float};
+use spacearm_core::kinematics::{ArmShapes, BasePose, JointVector, Model};
+use spacearm_core::params::{Algorithm, KernelKind};
+use spacearm_core::reference::HostPath;
+use spacearm_core::tracking::{
+    ArmLawConfig, ArmScene, InitialConfig, Obstacle, Placement, TrackerConfig, solve_initial,
+};
+
+use crate::error::CliError;
+use crate::planner::{Outcome, Prepared, Request, outcome_of, run as run_length};
+
+use crate::scene_file::Workspace;
+use crate::tracking::{home_pose, place_obstacles};
+/// Most candidates the quick screen looks at.
+pub const SCREENED: usize = 48;
+
+use colony::arm_colony;
+pub use compare::{Compared, compare};
+pub use costs::{ArmTable, HOST_ARM_LIVE, HostArmCosts, build_table};
+
+/// The arm objective's weights (the scene's `[objective]` table; defaults documented in
+/// docs/armplan.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmWeights {
+    /// Scene length units charged per degree of predicted composed base rotation.
+    pub attitude_per_deg: f64,
+    /// Scene length units charged per point whose configuration is a whole band too close.
+    pub clearance_weight: f64,
+    /// Width of the clearance band above the requirement (m).
+    pub band_m: f64,
+    /// Candidate paths checked by the tracker's look-ahead.
+    pub candidates: usize,
+    /// Longest accepted path, as a multiple of the length objective's path.
+    pub length_bound: f64,
+    /// Colony runs of the portfolio (seeds `seed`, `seed + 1`, ...).
+    pub runs: usize,
+}
+
+impl ArmWeights {
+    /// The defaults.
+    pub const DEFAULT: ArmWeights = ArmWeights {
+        attitude_per_deg: 0.5,
+        clearance_weight: 1.0,
+        band_m: 0.05,
+        candidates: 4,
+        length_bound: 1.10,
+        runs: 4,
+    };
+}
+
+impl Default for ArmWeights {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// Everything the arm planner needs besides the grid.
+pub struct ArmContext<'a> {
+    /// The arm.
+    pub model: &'a Model<f64>,
+    /// The scene placed in the inertial frame.
+    pub placement: Placement<f64>,
+    /// The arm's shapes against the placed obstacles.
+    pub scene: ArmScene<'a, f64>,
+    /// The clearance every body keeps (m).
+    pub required: f64,
+    /// The nearest solution at the start (the branch every point's configuration is on).
+    pub q_start: JointVector<f64>,
+    /// The arm law.
+    pub law: ArmLawConfig<f64>,
+    /// Tracker settings of the look-ahead (its period is [`StartConfig::look_dt`]).
+    pub config: TrackerConfig<f64>,
+    /// Time held at the goal (s).
+    pub hold: f64,
+    /// The weights.
+    pub weights: ArmWeights,
+}
+
+/// The placement of `workspace` and the obstacles it places (owned by the caller, borrowed
+/// by [`ArmContext::new`]).
+pub fn placed(
+    file: &crate::scene_file::SceneFile,
+    workspace: &Workspace,
+) -> Result<(Placement<f64>, Vec<Obstacle<f64>>), CliError> {
+    let rot = Matrix3::from_fn(|i, j| workspace.rotation[i][j]);
+    let placement = Placement::new_checked(workspace.scale, Vector3::from(workspace.origin), rot)
+        .map_err(|e| file.workspace_error(&e.to_string()))?;
+    let obstacles = place_obstacles(file, &placement);
+    Ok((placement, obstacles))
+}
+
+impl<'a> ArmContext<'a> {
+    /// The context of `p`'s scene at `placement` (obstacles already placed).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        p: &Prepared,
+        model: &'a Model<f64>,
+        shapes: &'a ArmShapes<f64>,
+        placement: Placement<f64>,
+        obstacles: &'a [Obstacle<f64>],
+        config: TrackerConfig<f64>,
+        hold: f64,
+        weights: ArmWeights,
+    ) -> Result<Self, CliError> {
+        let file = &p.file;
+        let fail = |e: spacearm_core::tracking::TrackError| {
+            CliError::input(format!("{}: {e}", file.path.display()))
+        };
+        let required = file.scene.params().clearance * placement.scale();
+        let scene = ArmScene::new_checked(shapes, obstacles, required).map_err(fail)?;
+        let s = p.grid.world(p.grid.start());
+        let first = placement.to_inertial(&Vector3::new(s.x, s.y, s.z));
+        let q_start = solve_initial(
+            model,
+            &BasePose::identity(),
+            &home_pose(),
+            &first,
+            &InitialConfig::reference(),
+        )
+        .map_err(|e| file.workspace_error(&e.to_string()))?
+        .q;
+        Ok(ArmContext {
+            model,
+            placement,
+            scene,
+            required,
+            q_start,
+            law: ArmLawConfig::reference(),
+            config,
+            hold,
+            weights,
+        })
+    }
+}
+
+/// One candidate path.
+#[derive(Clone, Debug)]
+pub struct Candidate {
+    /// Moves from the start.
+    pub moves: Vec<u8>,
+    /// Exact length (scene units).
+    pub length: f64,
+    /// Arm score beyond the length ([`spacearm_core::colony::ArmCosts::extra`]).
+    pub extra: f64,
+    /// Predicted composed base rotation from the disturbance maps (deg).
+    pub map_rotation_deg: f64,
+    /// The look-ahead's predicted final drift (deg), when checked and feasible.
+    pub look_ahead_deg: Option<f64>,
+    /// Whether this is the length objective's own path.
+    pub is_length_plan: bool,
+}
+
+/// What the arm planner chose.
+pub struct ArmPlan {
+    /// The chosen path, as any planner's outcome (`history`: the arm colony's best length
+    /// after each iteration).
+    pub outcome: Outcome,
+    /// The chosen candidate.
+    pub chosen: Candidate,
+    /// The length objective's path (the reference of the length bound).
+    pub length_plan: Outcome,
+    /// Candidates met / checked by the look-ahead.
+    pub candidates: (usize, usize),
+    /// The table's build figures.
+    pub unreachable: u32,
+    /// Points with a clearance cost.
+    pub penalised: u32,
+    /// Table build time (ms).
+    pub table_ms: f64,
+    /// The table.
+    pub table: Box<HostArmCosts>,
+}
+
+/// Plans `req` on `p` under the arm objective (module docs). The optimum is the length
+/// objective's (the DP's objective is additive; see docs/armplan.md for its arm variant).
+pub fn plan_arm(p: &Prepared, req: &Request, ctx: &ArmContext<'_>) -> Result<ArmPlan, CliError> {
+    let length_plan = run_length(p, req)?;
+    let mut table = build_table(ctx, p)?;
+    let bound = ctx.weights.length_bound * length_plan.length;
+    table
+        .costs
+        .set_length_cap(bound)
+        .map_err(|e| CliError::internal(e.to_string()))?;
+    let t = std::time::Instant::now();
+    let mut met: Vec<Vec<u8>> = Vec::new();
+    let (mut history, mut best_iteration) = (Vec::new(), 0);
+    // A portfolio of runs (seeds `seed`, `seed + 1`, ...): the first one's history is reported.
+    for r in 0..ctx.weights.runs {
+        let req = Request {
+            seed: req.seed.wrapping_add(r as u64),
+            ..*req
+        };
+        let (m, h, b) = match (req.method, req.kernel) {
+            (Algorithm::Optimal, _) => (Vec::new(), Vec::new(), 0),
+            (m, KernelKind::Fixed) => arm_colony::<Fixed>(p, m, &req, &table.costs)?,
+            (m, KernelKind::Float) => arm_colony::<Float>(p, m, &req, &table.costs)?,
+        };
+        if r == 0 {
+            (history, best_iteration) = (h, b);
+        }
+        for c in m {
+            if !met.contains(&c) {
+                met.push(c);
+            }
+        }
+    }
+    let length_moves = moves_of(p, &length_plan.points);
+    met.retain(|m| *m != length_moves);
+    met.insert(0, length_moves);
+    let mut cands: Vec<Candidate> = met
+        .iter()
+        .enumerate()
+        .map(|(i, m)| candidate(p, &table.costs, m, i == 0))
+        .collect();
+    // The length plan first (always checked), then by score.
+    cands[1..].sort_by(|a, b| (a.length + a.extra).total_cmp(&(b.length + b.extra)));
+    // Screen every candidate within the bound (at most SCREENED, best scores first), then
+    // the full start-posture look-ahead on the best screened few.
+    let within: Vec<usize> = (0..cands.len())
+        .filter(|&i| cands[i].is_length_plan || cands[i].length <= bound)
+        .take(SCREENED)
+        .collect();
+    let screens: Vec<Option<f64>> = within
+        .par_iter()
+        .map(|&i| ctx.world_screen(p, &cands[i].moves))
+        .collect();
+    let mut order: Vec<(usize, f64)> = within
+        .iter()
+        .zip(&screens)
+        .filter_map(|(&i, s)| s.map(|d| (i, d)))
+        .collect();
+    order.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut picked: Vec<usize> = order
+        .iter()
+        .take(ctx.weights.candidates)
+        .map(|&(i, _)| i)
+        .collect();
+    if !picked.contains(&0) {
+        picked.push(0);
+    }
+    let checked = within.len();
+    let looks: Vec<Option<f64>> = picked
+        .par_iter()
+        .map(|&i| {
+            ctx.world_look_ahead(p, &cands[i].moves)
+                .map(f64::to_degrees)
+        })
+        .collect();
+    for (&i, l) in picked.iter().zip(looks) {
+        cands[i].look_ahead_deg = l;
+    }
+    let chosen = cands
+        .iter()
+        .filter(|c| c.look_ahead_deg.is_some())
+        .min_by(|a, b| a.look_ahead_deg.total_cmp_opt(&b.look_ahead_deg))
+        .or(cands.first())
+        .cloned()
+        .ok_or_else(|| CliError::internal("no candidate path"))?;
+    let path = HostPath::from_moves(&p.grid, &chosen.moves)
+        .ok_or_else(|| CliError::internal("the chosen path is not a valid grid path"))?;
+    let millis = t.elapsed().as_secs_f64() * 1e3 + table.build_ms;
+    let outcome = outcome_of(p, &path, best_iteration, history, millis);
+    Ok(ArmPlan {
+        outcome,
+        chosen,
+        length_plan,
+        candidates: (cands.len(), checked),
+        unreachable: table.unreachable,
+        penalised: table.penalised,
+        table_ms: table.build_ms,
+        table: table.costs,
+    })
+}
+
+trait OptCmp {
+    fn total_cmp_opt(&self, other: &Self) -> std::cmp::Ordering;
+}
+
+impl OptCmp for Option<f64> {
+    fn total_cmp_opt(&self, other: &Self) -> std::cmp::Ordering {
+        self.unwrap_or(f64::INFINITY)
+            .total_cmp(&other.unwrap_or(f64::INFINITY))
+    }
+}
+
+fn candidate(p: &Prepared, costs: &HostArmCosts, moves: &[u8], is_length_plan: bool) -> Candidate {
+    let length = spacearm_core::path::exact_length(&p.grid, moves);
+    let q = costs.rotation(&p.grid, moves);
+    Candidate {
+        moves: moves.to_vec(),
+        length,
+        extra: costs.extra(&p.grid, moves),
+        map_rotation_deg: f64::from(spacearm_core::colony::rotation_angle(&q)).to_degrees(),
+        look_ahead_deg: None,
+        is_length_plan,
+    }
+}
+
+/// The offsets of a path given by its points.
+fn moves_of(p: &Prepared, points: &[u32]) -> Vec<u8> {
+    points
+        .windows(2)
+        .filter_map(|w| {
+            (0..p.grid.offsets().count())
+                .find(|&o| p.grid.target(w[0], o) == w[1] && p.grid.mask(w[0]) >> o & 1 == 1)
+                .map(|o| o as u8)
+        })
+        .collect()
+}
+
+/// The planner's side of an arm plan, for a command's JSON (`"planner"`).
+pub fn planner_json(ap: &ArmPlan, scale: f64) -> serde_json::Value {
+    serde_json::json!({
+        "objective": "arm",
+        "length_plan_length_m": ap.length_plan.length * scale,
+        "length_plan_hash": ap.length_plan.hash_hex(),
+        "chosen_is_length_plan": ap.chosen.is_length_plan,
+        "map_rotation_deg": ap.chosen.map_rotation_deg,
+        "score_extra": ap.chosen.extra,
+        "look_ahead_drift_deg": ap.chosen.look_ahead_deg,
+        "candidates_met": ap.candidates.0,
+        "candidates_checked": ap.candidates.1,
+        "unreachable_points": ap.unreachable,
+        "penalised_points": ap.penalised,
+        "table_ms": ap.table_ms,
+    })
+}
