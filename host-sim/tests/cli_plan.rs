@@ -26,7 +26,15 @@ fn json_of(out: &Output) -> serde_json::Value {
 
 #[test]
 fn plan_json_has_the_spec_keys_and_a_valid_path() {
-    let out = run(&["plan", paper().to_str().unwrap(), "--seed", "3", "--json"]);
+    let out = run(&[
+        "plan",
+        paper().to_str().unwrap(),
+        "--objective",
+        "length",
+        "--seed",
+        "3",
+        "--json",
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -60,6 +68,54 @@ fn plan_json_has_the_spec_keys_and_a_valid_path() {
     assert_eq!(last, v["length"].as_f64().unwrap());
     assert!(hist.windows(2).all(|w| w[1].as_f64() <= w[0].as_f64()));
     assert_eq!(v["hash"].as_str().unwrap().len(), 16);
+    assert_eq!(v["objective"], "length");
+    assert!(v.get("arm_prediction").is_none());
+}
+
+#[test]
+fn plan_defaults_to_the_arm_objective_on_a_placed_scene_and_says_it_predicts() {
+    // scenes/paper.toml has a [workspace] table: SPEC §7's default is the arm objective.
+    let out = run(&["plan", paper().to_str().unwrap(), "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json_of(&out);
+    assert_eq!(v["objective"], "arm");
+    assert_eq!(v["valid"], true);
+    let p = &v["arm_prediction"];
+    assert_eq!(p["predicted"], true);
+    for key in [
+        "base_attitude_drift_deg",
+        "max_base_attitude_drift_deg",
+        "min_link_clearance_m",
+    ] {
+        assert!(p[key].is_f64(), "{key}: {p}");
+    }
+    let axis: Vec<f64> = p["base_attitude_drift_axis_deg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let norm = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let drift = p["base_attitude_drift_deg"].as_f64().unwrap();
+    assert!(
+        (norm - drift).abs() < 1e-6 * (1.0 + drift),
+        "{axis:?} vs {drift}"
+    );
+    // Within the length bound of the length objective's own path.
+    let bound = v["arm_weights"]["length_bound"].as_f64().unwrap();
+    let length_m = v["length"].as_f64().unwrap() * 0.05;
+    let plan_m = v["arm_planner"]["length_plan_length_m"].as_f64().unwrap();
+    assert!(length_m <= bound * plan_m + 1e-12, "{length_m} vs {plan_m}");
+    let rows = v["arm_comparison"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    assert!(rows.iter().any(|r| r["planner"] == "additive DP"));
+    // --smooth is a length-objective option.
+    let out = run(&["plan", paper().to_str().unwrap(), "--smooth"]);
+    assert_eq!(out.status.code(), Some(2));
 }
 
 #[test]
@@ -67,6 +123,8 @@ fn plan_optimal_is_the_grid_optimum_and_plans_are_repeatable() {
     let out = run(&[
         "plan",
         paper().to_str().unwrap(),
+        "--objective",
+        "length",
         "--algorithm",
         "optimal",
         "--json",
@@ -79,6 +137,8 @@ fn plan_optimal_is_the_grid_optimum_and_plans_are_repeatable() {
     let a = run(&[
         "plan",
         paper().to_str().unwrap(),
+        "--objective",
+        "length",
         "--algorithm",
         "classic",
         "--seed",
@@ -88,6 +148,8 @@ fn plan_optimal_is_the_grid_optimum_and_plans_are_repeatable() {
     let b = run(&[
         "plan",
         paper().to_str().unwrap(),
+        "--objective",
+        "length",
         "--algorithm",
         "classic",
         "--seed",

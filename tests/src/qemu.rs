@@ -210,7 +210,15 @@ pub fn host_plan(host_sim: &Path, scene: &str, preset: &str, kernel: &str, seed:
     let file = format!("scenes/{scene}.toml");
     let out = Command::new(host_sim)
         .current_dir(root())
-        .args(["plan", &file, "--algorithm", "improved", "--seed", seed])
+        .args([
+            "plan",
+            &file,
+            "--objective",
+            "length",
+            "--algorithm",
+            "improved",
+        ])
+        .args(["--seed", seed])
         .args(["--preset", preset, "--kernel", kernel, "--smooth", "--json"])
         .output()
         .expect("run host-sim");

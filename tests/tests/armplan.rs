@@ -28,7 +28,7 @@ fn matrix_angle(r: &Matrix3<f64>) -> f64 {
 
 #[test]
 fn composed_rotations_match_rotation_matrices_and_the_tracker_composition() {
-    let mut rng = Rng::new(0x5eed_a7);
+    let mut rng = Rng::new(0x005e_eda7);
     for case in 0..200 {
         let n = 1 + case % 24;
         let mut q = [1.0f32, 0.0, 0.0, 0.0];
@@ -45,7 +45,10 @@ fn composed_rotations_match_rotation_matrices_and_the_tracker_composition() {
         let want = matrix_angle(&r);
         let theirs = t.angle();
         assert!((ours - want).abs() < 2e-5, "case {case}: {ours} vs {want}");
-        assert!((theirs - want).abs() < 1e-9, "case {case}: tracker {theirs} vs {want}");
+        assert!(
+            (theirs - want).abs() < 1e-9,
+            "case {case}: tracker {theirs} vs {want}"
+        );
     }
 }
 

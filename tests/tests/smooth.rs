@@ -429,6 +429,8 @@ fn plan_smooth_adds_the_spec_keys_and_keeps_the_others() {
         algorithm,
         seed: Some(1),
         smooth,
+        objective: Some(spacearm_core::params::Objective::Length),
+        model: None,
         colony: ColonyFlags {
             preset: None,
             restart_after: None,

@@ -3,7 +3,7 @@
 //! the arm-law tracker itself at [`StartConfig::look_dt`].
 
 use nalgebra::Vector3;
-use spacearm_core::kinematics::BasePose;
+use spacearm_core::kinematics::{BasePose, JointVector};
 use spacearm_core::reference::HostPath;
 use spacearm_core::tracking::{InitialConfig, StartConfig, choose_start, solve_initial};
 
@@ -12,35 +12,34 @@ use crate::planner::Prepared;
 use crate::tracking::home_pose;
 
 impl ArmContext<'_> {
-    /// The quick screen: the arm law's look-ahead from the nearest solution only (no swivel
-    /// search), predicted final drift (rad), `None` when it does not reach the goal clear.
-    pub fn screen(&self, world: &[[f64; 3]]) -> Option<f64> {
+    /// The path's waypoints in the inertial frame and the nearest start solution.
+    fn start_of(&self, world: &[[f64; 3]]) -> Option<(Vec<Vector3<f64>>, JointVector<f64>)> {
         let waypoints: Vec<Vector3<f64>> = world
             .iter()
             .map(|p| self.placement.to_inertial(&Vector3::from(*p)))
             .collect();
-        let base = BasePose::identity();
         let near = solve_initial(
             self.model,
-            &base,
+            &BasePose::identity(),
             &home_pose(),
             waypoints.first()?,
             &InitialConfig::reference(),
         )
         .ok()?;
-        let start = StartConfig::<f64>::reference();
+        Some((waypoints, near.q))
+    }
+
+    /// The quick screen: the arm law's look-ahead from the nearest solution only (no swivel
+    /// search), predicted final drift (rad), `None` when it does not reach the goal clear.
+    pub fn screen(&self, world: &[[f64; 3]]) -> Option<f64> {
+        let (waypoints, q) = self.start_of(world)?;
         let mut look = self.config;
-        look.dt = start.look_dt;
+        look.dt = StartConfig::<f64>::reference().look_dt;
         look.gain = look.gain.min(1.0 / look.dt);
+        let base = BasePose::identity();
+        let law = (&self.law, &self.scene);
         spacearm_core::tracking::look_ahead(
-            self.model,
-            &look,
-            &self.law,
-            &self.scene,
-            &base,
-            &near.q,
-            &waypoints,
-            self.hold,
+            self.model, &look, law.0, law.1, &base, &q, &waypoints, self.hold,
         )
         .ok()
         .map(|(drift, _)| drift)
@@ -49,27 +48,15 @@ impl ArmContext<'_> {
     /// The look-ahead's predicted final drift (rad) of a path, `None` when no start posture
     /// follows it clear.
     pub fn look_ahead(&self, world: &[[f64; 3]]) -> Option<f64> {
-        let waypoints: Vec<Vector3<f64>> = world
-            .iter()
-            .map(|p| self.placement.to_inertial(&Vector3::from(*p)))
-            .collect();
-        let first = waypoints.first()?;
+        let (waypoints, q) = self.start_of(world)?;
         let base = BasePose::identity();
-        let near = solve_initial(
-            self.model,
-            &base,
-            &home_pose(),
-            first,
-            &InitialConfig::reference(),
-        )
-        .ok()?;
         let choice = choose_start(
             self.model,
             &self.config,
             &self.law,
             &self.scene,
             &base,
-            &near.q,
+            &q,
             &waypoints,
             self.hold,
             &StartConfig::reference(),

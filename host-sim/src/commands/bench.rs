@@ -29,6 +29,10 @@ pub struct BenchArgs {
     /// Runs per colony; run r uses seed r.
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub runs: u64,
+    /// Only `length` (the paper's Table 5, the default of `bench`): the arm objective's
+    /// planner is run and measured by `plan`/`track --objective arm` (docs/armplan.md).
+    #[arg(long, value_parser = crate::choice::parser::<spacearm_core::params::Objective>())]
+    pub objective: Option<spacearm_core::params::Objective>,
     /// Colony options.
     #[command(flatten)]
     pub colony: ColonyFlags,
@@ -68,6 +72,8 @@ pub struct Colonies<T> {
 pub struct BenchReport {
     /// Scene name.
     pub scene: String,
+    /// The objective benchmarked (SPEC §7): always `length` (module docs).
+    pub objective: &'static str,
     /// Runs per colony.
     pub runs: u64,
     /// The grid optimum's length.
@@ -148,6 +154,12 @@ pub struct SmoothedOptimum {
 
 /// Runs `bench`.
 pub fn run(a: &BenchArgs) -> Result<Finished<BenchReport>, CliError> {
+    if a.objective == Some(spacearm_core::params::Objective::Arm) {
+        return Err(CliError::input(
+            "bench --objective arm is not supported: bench measures the length objective; \
+             the arm planner is measured by plan/track --objective arm",
+        ));
+    }
     let outputs: Vec<(&str, &Path)> = [("--csv", &a.csv), ("--markdown", &a.markdown)]
         .into_iter()
         .filter_map(|(what, p)| p.as_deref().map(|p| (what, p)))
@@ -208,6 +220,7 @@ pub fn run(a: &BenchArgs) -> Result<Finished<BenchReport>, CliError> {
     }
     let report = BenchReport {
         scene: p.file.name.clone(),
+        objective: spacearm_core::params::Objective::Length.name(),
         runs: a.runs,
         optimum: optimal.length,
         algorithms: Colonies {

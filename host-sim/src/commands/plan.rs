@@ -1,6 +1,7 @@
 //! `host-sim plan`: one path through a scene (SPEC §7).
 
 use super::ColonyFlags;
+use crate::armplan::report::ArmKeys;
 use crate::choice::parser;
 use crate::cli::CommonFlags;
 use crate::error::CliError;
@@ -8,7 +9,6 @@ use crate::output::{Finished, Report};
 use crate::planner::{Prepared, Request, config_for, path_is_valid, run as run_plan, run_smoothed};
 use crate::scene_file::SceneFile;
 use serde::Serialize;
-use crate::armplan::report::ArmKeys;
 use spacearm_core::params::{Algorithm, Objective};
 use std::fmt::Write as _;
 use std::path::PathBuf;
