@@ -19,8 +19,11 @@
 //! the sum of the costs is `f64` basic operations (IEEE on every target). So the same table
 //! gives the same scores, and therefore the same decisions, on the host and the firmware.
 
-use super::{Colony, ColonyError, Kernel, Progress};
+use super::walk::rule;
+use super::wheel::Wheel;
+use super::{Algorithm, Colony, ColonyError, Kernel, Progress, State};
 use crate::grid::{Grid, MAX_OFFSETS, Offsets};
+use rand_core::Rng;
 
 /// Extra score per scene unit of length beyond [`ArmCosts::set_length_cap`].
 pub const OVER_CAP: f64 = 16.0;
@@ -302,58 +305,15 @@ pub fn angle(q: &[f32; 4]) -> f32 {
     2.0 * libm::atan2f(v, libm::fabsf(w))
 }
 
-/// What a walk's length becomes before it is ranked and rewarded: the length itself for
-/// the length objective, the arm score with an [`ArmCosts`] table.
-pub(super) trait Rescore {
-    /// False for the length objective: the walk then contains no scoring code at all.
-    const ACTIVE: bool;
-    /// The score of a path of length `len` (`K::Length` units).
-    fn rescore<K: Kernel, const P: usize, const L: usize, const W: usize>(
-        &self,
-        grid: &Grid<P, L, W>,
-        moves: &[u8],
-        len: K::Length,
-    ) -> K::Length;
-}
-
-/// The length objective: the score is the length.
-pub(super) struct LengthOnly;
-
-impl Rescore for LengthOnly {
-    const ACTIVE: bool = false;
-    #[inline(always)]
-    fn rescore<K: Kernel, const P: usize, const L: usize, const W: usize>(
-        &self,
-        _grid: &Grid<P, L, W>,
-        _moves: &[u8],
-        len: K::Length,
-    ) -> K::Length {
-        len
-    }
-}
-
-/// The arm objective over a table of capacity `C` (the grid's `L`).
-pub(super) struct ArmScore<'a, const C: usize>(pub(super) &'a ArmCosts<C>);
-
-impl<const C: usize> Rescore for ArmScore<'_, C> {
-    const ACTIVE: bool = true;
-    fn rescore<K: Kernel, const P: usize, const L: usize, const W: usize>(
-        &self,
-        grid: &Grid<P, L, W>,
-        moves: &[u8],
-        len: K::Length,
-    ) -> K::Length {
-        let extra = self.0.extra(grid, moves);
-        K::len_add(len, K::len_from_world(grid.offsets(), extra))
-    }
-}
-
 impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     Colony<K, P, N, A, I>
 {
     /// [`Colony::step`] under the arm objective: every ant's path is ranked and rewarded by
     /// its arm score (module docs) instead of its length. The best path's reported
     /// `length` stays its exact length; [`ArmCosts::extra`] gives the rest of its score.
+    ///
+    /// A step of its own rather than a parameter of [`Colony::step`]: the flight length
+    /// objective then compiles exactly as before (its instruction count is unchanged).
     pub fn step_arm<const L: usize, const W: usize, const C: usize>(
         &mut self,
         grid: &Grid<P, L, W>,
@@ -362,7 +322,60 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         if !costs.matches(grid) {
             return Err(ColonyError::GridChanged);
         }
-        self.step_scored(grid, &ArmScore(costs))
+        match self.state {
+            State::Idle => return Err(ColonyError::NotStarted),
+            State::Done => return Ok(self.progress()),
+            State::Running => {}
+        }
+        if grid.generation() != self.generation || grid.frame().is_none() {
+            self.state = State::Idle;
+            return Err(ColonyError::GridChanged);
+        }
+        let Some(mut rng) = self.rng.take() else {
+            return Err(ColonyError::NotStarted);
+        };
+        let walked = self.walk_all_scored(grid, &mut rng, costs);
+        self.rng = Some(rng);
+        walked?;
+        if self.config.algorithm == Algorithm::Improved {
+            self.reinforce_best(grid);
+        } else {
+            self.evaporate_and_deposit(grid);
+        }
+        if let Some(h) = self.history.get_mut(self.iter as usize) {
+            *h = self.best_exact;
+        }
+        self.iter += 1;
+        if self.iter >= u32::from(self.config.iterations) {
+            self.state = State::Done;
+        }
+        Ok(self.progress())
+    }
+
+    /// Every ant walks as in [`Colony::step`]; its length is then replaced by its score
+    /// before it is offered as the best.
+    fn walk_all_scored<R: Rng, const L: usize, const W: usize, const C: usize>(
+        &mut self,
+        grid: &Grid<P, L, W>,
+        rng: &mut R,
+        costs: &ArmCosts<C>,
+    ) -> Result<(), ColonyError> {
+        let mut wheel = Wheel::<K>::new();
+        let rule = self.rule();
+        for a in 0..usize::from(self.config.ants).min(A) {
+            match rule {
+                rule::RATIO => self.walk::<R, L, W, { rule::RATIO }>(grid, rng, a, &mut wheel),
+                rule::DETOUR => self.walk::<R, L, W, { rule::DETOUR }>(grid, rng, a, &mut wheel),
+                rule::BETA => self.walk::<R, L, W, { rule::BETA }>(grid, rng, a, &mut wheel),
+                _ => self.walk::<R, L, W, { rule::CLASSIC }>(grid, rng, a, &mut wheel),
+            }?;
+            if let (Some(path), Some(len)) = (self.paths.get(a), self.lens.get_mut(a)) {
+                let extra = costs.extra(grid, path.get(..self.moves).unwrap_or(&[]));
+                *len = K::len_add(*len, K::len_from_world(grid.offsets(), extra));
+            }
+            self.offer_best(grid, a);
+        }
+        Ok(())
     }
 
     /// [`Colony::run`] under the arm objective ([`Colony::step_arm`]).

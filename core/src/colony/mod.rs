@@ -189,17 +189,6 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         &mut self,
         grid: &Grid<P, L, W>,
     ) -> Result<Progress, ColonyError> {
-        self.step_scored(grid, &arm::LengthOnly)
-    }
-
-    /// [`Colony::step`] with every walk's length rescored by `score` before it is ranked
-    /// and rewarded (the length itself for the length objective: no code at all then).
-    #[inline(always)]
-    fn step_scored<S: arm::Rescore, const L: usize, const W: usize>(
-        &mut self,
-        grid: &Grid<P, L, W>,
-        score: &S,
-    ) -> Result<Progress, ColonyError> {
         match self.state {
             State::Idle => return Err(ColonyError::NotStarted),
             State::Done => return Ok(self.progress()),
@@ -213,12 +202,12 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             return Err(ColonyError::NotStarted);
         };
         #[cfg(not(feature = "reference-walk"))]
-        let walked = self.walk_all(grid, &mut rng, score);
+        let walked = self.walk_all(grid, &mut rng);
         #[cfg(feature = "reference-walk")]
         let walked = if self.reference {
             self.reference_walk_all(grid, &mut rng)
         } else {
-            self.walk_all(grid, &mut rng, score)
+            self.walk_all(grid, &mut rng)
         };
         self.rng = Some(rng);
         walked?;

@@ -28,7 +28,6 @@
 //! `tests/tests/reference_walk.rs` requires the two to choose the same move every time.
 
 use super::argmax::{argmax, argmax_by};
-use super::arm::Rescore;
 use super::candidates::Candidate;
 use super::detour::Detour;
 use super::targets::Targets;
@@ -40,13 +39,11 @@ use rand_core::Rng;
 impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     Colony<K, P, N, A, I>
 {
-    /// All ants of one iteration, each offered as the new best when it is shorter (by
-    /// `score`: see [`Rescore`]).
-    pub(super) fn walk_all<R: Rng, S: Rescore, const L: usize, const W: usize>(
+    /// All ants of one iteration, each offered as the new best when it is shorter.
+    pub(super) fn walk_all<R: Rng, const L: usize, const W: usize>(
         &mut self,
         grid: &Grid<P, L, W>,
         rng: &mut R,
-        score: &S,
     ) -> Result<(), ColonyError> {
         // Cleared once per iteration, not per decision: a roulette only reads what it wrote.
         let mut wheel = Wheel::<K>::new();
@@ -58,30 +55,13 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
                 rule::BETA => self.walk::<R, L, W, { rule::BETA }>(grid, rng, a, &mut wheel),
                 _ => self.walk::<R, L, W, { rule::CLASSIC }>(grid, rng, a, &mut wheel),
             }?;
-            if S::ACTIVE {
-                self.rescore(grid, a, score);
-            }
             self.offer_best(grid, a);
         }
         Ok(())
     }
 
-    /// Replaces ant `a`'s length by its score.
-    fn rescore<S: Rescore, const L: usize, const W: usize>(
-        &mut self,
-        grid: &Grid<P, L, W>,
-        a: usize,
-        score: &S,
-    ) {
-        let (Some(path), Some(len)) = (self.paths.get(a), self.lens.get_mut(a)) else {
-            return;
-        };
-        let moves = path.get(..self.moves).unwrap_or(&[]);
-        *len = score.rescore::<K, P, L, W>(grid, moves, *len);
-    }
-
     /// The [`rule`] of this run's configuration.
-    fn rule(&self) -> u8 {
+    pub(super) fn rule(&self) -> u8 {
         if self.config.algorithm != Algorithm::Improved {
             rule::CLASSIC
         } else if self.heuristic == Heuristic::Detour {
@@ -94,7 +74,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// One ant's walk under rule `RULE` (a constant: each rule gets a loop of its own).
-    fn walk<R: Rng, const L: usize, const W: usize, const RULE: u8>(
+    pub(super) fn walk<R: Rng, const L: usize, const W: usize, const RULE: u8>(
         &mut self,
         grid: &Grid<P, L, W>,
         rng: &mut R,
@@ -249,15 +229,15 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 
 /// How a run picks its moves, fixed for the whole run and given to the walk as a constant,
 /// so that each rule has a walk loop of its own and no move tests which rule applies.
-mod rule {
+pub(super) mod rule {
     /// Improved, β = 1, ratio or product grid: τ·⌊η·f⌋.
-    pub(super) const RATIO: u8 = 0;
+    pub(in crate::colony) const RATIO: u8 = 0;
     /// Improved on a detour grid (any β).
-    pub(super) const DETOUR: u8 = 1;
+    pub(in crate::colony) const DETOUR: u8 = 1;
     /// Improved, β ≠ 1, ratio or product grid: the classic weight.
-    pub(super) const BETA: u8 = 2;
+    pub(in crate::colony) const BETA: u8 = 2;
     /// Ant System.
-    pub(super) const CLASSIC: u8 = 3;
+    pub(in crate::colony) const CLASSIC: u8 = 3;
 }
 
 /// An improved decision with β ≠ 1 on a ratio or product grid: the classic weight
