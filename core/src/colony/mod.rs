@@ -6,6 +6,10 @@
 //! then the pheromone update: bounded work per call), and the best path so far is always
 //! readable. [`Colony::run`] steps to the end.
 //!
+//! Under the arm objective ([`ArmCosts`], [`Colony::step_arm`]) the same walks are ranked and
+//! rewarded by the arm score: length + the caller's per-point costs + the composed predicted
+//! base rotation (`arm.rs`).
+//!
 //! Capacities: `P` grid points (as the grid), `N` moves per path (planes − 1), `A` ants,
 //! `I` iterations of history. The arithmetic is the [`Kernel`] parameter: [`Fixed`] for
 //! flight, [`Float`] as the reference.

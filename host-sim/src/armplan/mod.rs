@@ -135,6 +135,15 @@ impl<'a> ArmContext<'a> {
         let scene = ArmScene::new_checked(shapes, obstacles, required).map_err(fail)?;
         let s = p.grid.world(p.grid.start());
         let first = placement.to_inertial(&Vector3::new(s.x, s.y, s.z));
+        // The start must be within reach before any configuration is solved there (the same
+        // check and message as `track`'s).
+        spacearm_core::tracking::check_reach(
+            model,
+            &BasePose::identity(),
+            &[first],
+            crate::tracking::REACH_FRACTION,
+        )
+        .map_err(|e| file.workspace_error(&e.to_string()))?;
         let q_start = solve_initial(
             model,
             &BasePose::identity(),
