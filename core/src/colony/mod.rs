@@ -6,11 +6,16 @@
 //! then the pheromone update: bounded work per call), and the best path so far is always
 //! readable. [`Colony::run`] steps to the end.
 //!
+//! Under the arm objective ([`ArmCosts`], [`Colony::step_arm`]) the same walks are ranked and
+//! rewarded by the arm score: length + the caller's per-point costs + the composed predicted
+//! base rotation (`arm.rs`).
+//!
 //! Capacities: `P` grid points (as the grid), `N` moves per path (planes − 1), `A` ants,
 //! `I` iterations of history. The arithmetic is the [`Kernel`] parameter: [`Fixed`] for
 //! flight, [`Float`] as the reference.
 
 mod argmax;
+mod arm;
 mod candidates;
 mod config;
 mod detour;
@@ -30,6 +35,7 @@ mod walk;
 mod wheel;
 
 pub use crate::params::{Algorithm, Preset};
+pub use arm::{ArmCosts, ArmCostsError, angle as rotation_angle, compose as compose_rotation};
 pub use config::{ColonyConfig, ConfigError, MIN_TAU_RATIO, PHEROMONE_SCALE};
 pub use error::{Best, ColonyError, Progress};
 pub use kernel::{Fixed, Float, Kernel, Prepared};

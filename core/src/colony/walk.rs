@@ -74,7 +74,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// One ant's walk under rule `RULE` (a constant: each rule gets a loop of its own).
-    fn walk<R: Rng, const L: usize, const W: usize, const RULE: u8>(
+    pub(super) fn walk<R: Rng, const L: usize, const W: usize, const RULE: u8>(
         &mut self,
         grid: &Grid<P, L, W>,
         rng: &mut R,

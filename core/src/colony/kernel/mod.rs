@@ -110,7 +110,9 @@ pub trait Kernel {
     fn move_len(offsets: &Offsets, o: usize) -> Self::Length;
     /// Length sum.
     fn len_add(a: Self::Length, b: Self::Length) -> Self::Length;
-    /// A world length (`>= 0`) in this kernel's length units (a timed ant's fitness).
+    /// A world length (scene units, `>= 0`) in this kernel's length units: a timed ant's
+    /// fitness, and the arm objective's extra score ([`super::ArmCosts`]) added to a walk's
+    /// length.
     fn world_len(offsets: &Offsets, len: f64) -> Self::Length;
     /// Local update τ ← max((1 − ς)·τ, τmin).
     fn local_update(c: &Self::Consts, tau: Self::Tau) -> Self::Tau;
