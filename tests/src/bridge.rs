@@ -1,4 +1,4 @@
-//! Glue between the raw scenes above and the core's types (used by the test files only to
+//! Glue between the raw scenes of the checkers ([`crate::RawScene`]) and the core's types (used by
 //! *call* the planner; nothing the checker decides goes through here).
 
 use crate::{Axis, P3, RawScene};

@@ -1,8 +1,8 @@
 //! Hulls from raw vertex lists and the exact, three-valued segment clip (the checker's own
 //! geometry, SPEC §2).
 
-use std::collections::{BTreeSet};
 use crate::{P3, add, cross, dist, dot, norm, scale, sub};
+use std::collections::BTreeSet;
 
 /// Three-valued geometric verdict.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
