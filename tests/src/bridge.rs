@@ -1,5 +1,5 @@
-//! Glue between the raw scenes of the checkers ([`crate::RawScene`]) and the core's types (used by
-//! *call* the planner; nothing the checker decides goes through here).
+//! Glue between the checkers' raw scenes ([`crate::RawScene`]) and the core's types (used by
+//! the test files only to *call* the planner; nothing the checker decides goes through here).
 
 use crate::{Axis, P3, RawScene};
 use spacearm_core::grid::{Grid, GridError, Heuristic};
