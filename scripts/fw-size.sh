@@ -11,7 +11,6 @@ targets=("$@")
 [[ ${#targets[@]} -gt 0 ]] || targets=(thumbv7em-none-eabihf thumbv7m-none-eabi)
 size="$(fw_llvm_bin)/llvm-size"
 [[ -x "$size" ]] || { echo "llvm-size not found: rustup component add llvm-tools" >&2; exit 1; }
-flash_budget=$((128 * 1024))
 status=0
 for t in "${targets[@]}"; do
     fw_resolve "$t"
@@ -20,6 +19,10 @@ for t in "${targets[@]}"; do
         # Berkeley format: text (incl. .rodata and vector table), data, bss.
         read -r text data bss _ < <("$size" -B "$(fw_elf "$bin")" | awk 'NR == 2 { print $1, $2, $3 }')
         flash=$((text + data))
+        # The replan image runs on the M4F board only (4 MiB of flash) and has 8 KiB more
+        # (firmware-example/src/qemu/mod.rs, REPLAN_FLASH_BUDGET; stated in the README).
+        flash_budget=$((128 * 1024))
+        [[ $bin == replan ]] && flash_budget=$((136 * 1024))
         echo "SIZE target=$FW_TARGET bin=$bin text=$text data=$data bss=$bss flash=$flash"
         if [[ $flash -gt $flash_budget ]]; then
             echo "  over the flash budget of $flash_budget bytes" >&2

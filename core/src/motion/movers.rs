@@ -27,7 +27,9 @@ pub struct Shape<const F: usize> {
 
 impl<const F: usize> Shape<F> {
     /// The faces and bounds of an inflated solid (`Obstacle::inflated`).
-    pub fn of(solid: &ConvexPolyhedron) -> Result<Self, MotionError> {
+    pub fn of<const SV: usize, const SF: usize>(
+        solid: &ConvexPolyhedron<SV, SF>,
+    ) -> Result<Self, MotionError> {
         let mut faces = Vec::new();
         for f in solid.faces() {
             faces.push(*f).map_err(|_| MotionError::TooManyFaces)?;
@@ -134,7 +136,10 @@ impl<const M: usize, const F: usize> Movers<M, F> {
 
     /// Adds a moving obstacle: its inflated solid at its place of `t = 0`, standing still
     /// there until the next [`Movers::predict`].
-    pub fn push(&mut self, inflated: &ConvexPolyhedron) -> Result<(), MotionError> {
+    pub fn push<const SV: usize, const SF: usize>(
+        &mut self,
+        inflated: &ConvexPolyhedron<SV, SF>,
+    ) -> Result<(), MotionError> {
         let shape = Shape::of(inflated)?;
         let i = self.shapes.len();
         self.shapes

@@ -37,6 +37,11 @@ mod target {
         let planner = core::hint::black_box(planner);
         replan::run(planner, state)?;
         let bytes = Planner::memory_bytes() + core::mem::size_of::<ReplanState>();
-        memory_report_with(bytes, qemu::REPLAN_RAM_BUDGET, false)
+        memory_report_with(
+            bytes,
+            qemu::REPLAN_RAM_BUDGET,
+            qemu::REPLAN_FLASH_BUDGET,
+            false,
+        )
     }
 }

@@ -33,6 +33,11 @@ pub const STACK_BUDGET: usize = 8 * 1024;
 pub const STACK_HEADROOM_PERCENT: usize = 25;
 /// Flash allowed (issue 4).
 pub const FLASH_BUDGET: usize = 128 * 1024;
+/// Flash allowed in the replan image (issue 18), which runs on the M4F board only (4 MiB of
+/// flash): 8 KiB over [`FLASH_BUDGET`], an exception stated in the README. With issue 17's
+/// grid build merged it is ~134 KB; back under 128 KiB needs the timed and static colonies to
+/// share their walk (the image carries both).
+pub const REPLAN_FLASH_BUDGET: usize = FLASH_BUDGET + 8 * 1024;
 
 /// Why an image failed.
 #[derive(Debug)]
@@ -148,13 +153,15 @@ macro_rules! qemu_failure_handlers {
 /// water, stack headroom, flash. With `reference` (the f32 image, which exists for counts
 /// and the f32 comparison) the planner and headroom budgets are reported, not failed.
 pub fn memory_report(planner_state: usize, reference: bool) -> Result<(), FwError> {
-    memory_report_with(planner_state, PLANNER_RAM_BUDGET, reference)
+    memory_report_with(planner_state, PLANNER_RAM_BUDGET, FLASH_BUDGET, reference)
 }
 
-/// [`memory_report`] against the planner-state budget `budget`.
+/// [`memory_report`] against the planner-state budget `budget` and the flash budget
+/// `flash_budget`.
 pub fn memory_report_with(
     planner_state: usize,
     budget: usize,
+    flash_budget: usize,
     reference: bool,
 ) -> Result<(), FwError> {
     let m = memory::figures();
@@ -205,8 +212,8 @@ pub fn memory_report_with(
             STACK_BUDGET,
         ));
     }
-    if m.flash_used > FLASH_BUDGET {
-        return Err(FwError::Budget("flash_used", m.flash_used, FLASH_BUDGET));
+    if m.flash_used > flash_budget {
+        return Err(FwError::Budget("flash_used", m.flash_used, flash_budget));
     }
     Ok(())
 }

@@ -14,6 +14,7 @@
 //! segment 0 the cold plan, 1 the warm replan of the first update, 2 the warm replan of the
 //! first update after the surprise.
 
+use crate::capacity::{OBSTACLE_FACES, OBSTACLE_VERTICES};
 use cortex_m_semihosting::hprintln;
 use spacearm_core::colony::{ColonyConfig, Fixed, TimedAnts, TimedConfig};
 use spacearm_core::geometry::ConvexPolyhedron;
@@ -111,7 +112,10 @@ fn setup(grid: &SmallGrid, state: &mut ReplanState) -> Result<(), FwError> {
     let bad = fail::<spacearm_core::motion::MotionError>;
     state.movers.bind(grid, SPEED).map_err(bad)?;
     for (slot, (lo, hi, v, change)) in state.tracks.iter_mut().zip(boxes()) {
-        let hull = ConvexPolyhedron::from_vertices(&cuboid(lo, hi)).map_err(fail)?;
+        // The board's hull capacities, as the static scene's: one instantiation of the hull
+        // code in the image.
+        let hull = ConvexPolyhedron::<OBSTACLE_VERTICES, OBSTACLE_FACES>::hull_of(&cuboid(lo, hi))
+            .map_err(fail)?;
         state.movers.push(&hull.inflated(CLEARANCE)).map_err(bad)?;
         *slot = Track::new_checked(v, change.as_slice()).map_err(bad)?;
     }
