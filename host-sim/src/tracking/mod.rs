@@ -117,6 +117,24 @@ pub fn track_path(
     track(&setup, scene, workspace, path)
 }
 
+/// Refuses, before any work, a run whose control periods along `path` (scene units, placed
+/// by `workspace`) would exceed the bound of [`bounds`]: the arm objective calls it on the
+/// length plan's path before its planner tracks many candidates at `config`'s speed.
+pub fn check_work(
+    scene: &SceneFile,
+    workspace: &Workspace,
+    path: &[[f64; 3]],
+    config: &TrackerConfig<f64>,
+    hold: f64,
+) -> Result<(), CliError> {
+    let placement = workspace.placement().map_err(|e| core_error(scene, &e))?;
+    let waypoints: Vec<Vector3<f64>> = path
+        .iter()
+        .map(|p| placement.to_inertial(&Vector3::from(*p)))
+        .collect();
+    bounds::check_samples(scene, &waypoints, config, hold)
+}
+
 /// What [`track`] runs with.
 #[derive(Clone, Copy, Debug)]
 pub struct TrackSetup<'a> {
