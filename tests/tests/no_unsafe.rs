@@ -39,11 +39,45 @@ fn core_and_host_sim_forbid_unsafe_code() {
             let code = line.split("//").next().unwrap_or("");
             let code = code.replace("forbid(unsafe_code)", "");
             assert!(
-                !code.contains("unsafe"),
+                !has_unsafe_keyword(&code),
                 "{}:{}: {line}",
                 f.display(),
                 n + 1
             );
         }
     }
+}
+
+/// Whether `code` (one line, comments already cut) holds `unsafe` as a word outside string
+/// literals: the keyword, not a name such as `unsafe_units` or a word of a message.
+fn has_unsafe_keyword(code: &str) -> bool {
+    let mut outside = String::new();
+    let mut in_string = false;
+    let mut escaped = false;
+    for c in code.chars() {
+        if in_string {
+            match (escaped, c) {
+                (false, '\\') => escaped = true,
+                (false, '"') => in_string = false,
+                _ => escaped = false,
+            }
+        } else if c == '"' {
+            in_string = true;
+            outside.push(' ');
+        } else {
+            outside.push(c);
+        }
+    }
+    outside
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .any(|word| word == "unsafe")
+}
+
+#[test]
+fn the_keyword_check_tells_the_keyword_from_names_and_messages() {
+    assert!(has_unsafe_keyword("    unsafe { core::ptr::read(p) }"));
+    assert!(has_unsafe_keyword("pub unsafe fn f() {}"));
+    assert!(!has_unsafe_keyword("    pub unsafe_units: u32,"));
+    assert!(!has_unsafe_keyword("fn an_unsafe_plan_is_refused() {"));
+    assert!(!has_unsafe_keyword(r#"    "held {}, unsafe {}", a, b"#));
 }

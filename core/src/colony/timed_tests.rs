@@ -108,7 +108,7 @@ fn run_timed(
 }
 
 #[test]
-fn the_straight_path_is_unsafe_and_the_timed_plan_is_safe() {
+fn the_straight_path_collides_and_the_timed_plan_is_safe() {
     let g = open_grid(Heuristic::Detour);
     let (m, solid, w) = crossing(&g);
     // The straight path (offset of (0, 0) every plane) meets the wall.
