@@ -49,13 +49,7 @@ fn a_full_stdout_is_exit_1_and_leaves_no_file() {
         &["--help"],
     ];
     for args in cases {
-        let before = sb.tree();
-        let out = command(sb.dir(), args)
-            .stdout(dev_full())
-            .output()
-            .expect("run host-sim");
-        assert_refused(&out, 1, &["cannot write to stdout", "No space left"], &args);
-        assert_eq!(sb.tree(), before, "{args:?} left files behind");
+        refused_on_stdout(&sb, args, dev_full(), "No space left");
     }
 }
 
@@ -70,20 +64,26 @@ fn a_closed_stdout_pipe_is_exit_1_and_leaves_no_file() {
         ],
         &["model"],
     ] {
-        let before = sb.tree();
         // The reader is gone before the command starts: every write to stdout is a broken
         // pipe, however fast the command prints (a reader dropped after the spawn races with
         // a command as quick as `model`).
         let (reader, writer) = std::io::pipe().expect("pipe");
         drop(reader);
-        let out = command(sb.dir(), args)
-            .stdout(Stdio::from(writer))
-            .stderr(Stdio::piped())
-            .output()
-            .expect("run host-sim");
-        assert_refused(&out, 1, &["cannot write to stdout", "Broken pipe"], &args);
-        assert_eq!(sb.tree(), before, "{args:?} left files behind");
+        refused_on_stdout(&sb, args, Stdio::from(writer), "Broken pipe");
     }
+}
+
+/// Runs `args` with `stdout` as its standard output: it must exit 1 naming the failed write
+/// and `reason`, and leave the sandbox as it was.
+fn refused_on_stdout(sb: &Sandbox, args: &[&str], stdout: Stdio, reason: &str) {
+    let before = sb.tree();
+    let out = command(sb.dir(), args)
+        .stdout(stdout)
+        .stderr(Stdio::piped())
+        .output()
+        .expect("run host-sim");
+    assert_refused(&out, 1, &["cannot write to stdout", reason], &args);
+    assert_eq!(sb.tree(), before, "{args:?} left files behind");
 }
 
 #[test]
