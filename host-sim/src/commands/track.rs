@@ -132,7 +132,15 @@ pub fn run(a: &TrackArgs) -> Result<Finished<TrackReport>, CliError> {
             // The arm planner tracks many candidates no longer than 1.10 x the length plan:
             // its work is bounded by refusing what the length plan's own run would refuse.
             let shortest = crate::planner::run(&prepared, &req)?;
-            crate::tracking::check_work(file, &workspace, &shortest.world, &config, a.hold)?;
+            let probe = TrackSetup {
+                model: &model.model,
+                shapes: None,
+                law: None,
+                config,
+                hold: a.hold,
+                reach_fraction: a.reach_fraction,
+            };
+            crate::tracking::check_work(&probe, file, &workspace, &shortest.world)?;
             let (placement, obstacles) = crate::armplan::placed(file, &workspace)?;
             let ctx = crate::armplan::ArmContext::new(
                 &prepared,

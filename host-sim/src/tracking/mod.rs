@@ -117,22 +117,29 @@ pub fn track_path(
     track(&setup, scene, workspace, path)
 }
 
-/// Refuses, before any work, a run whose control periods along `path` (scene units, placed
-/// by `workspace`) would exceed the bound of [`bounds`]: the arm objective calls it on the
-/// length plan's path before its planner tracks many candidates at `config`'s speed.
+/// Refuses, before any work, what [`track`] would refuse on `path` (scene units, placed by
+/// `workspace`): a waypoint beyond `setup`'s reach, then more control periods than the bound
+/// of [`bounds`]. The arm objective calls it on the length plan's path before its planner
+/// tracks many candidates, so its refusals read as the length objective's.
 pub fn check_work(
+    setup: &TrackSetup<'_>,
     scene: &SceneFile,
     workspace: &Workspace,
     path: &[[f64; 3]],
-    config: &TrackerConfig<f64>,
-    hold: f64,
 ) -> Result<(), CliError> {
     let placement = workspace.placement().map_err(|e| core_error(scene, &e))?;
     let waypoints: Vec<Vector3<f64>> = path
         .iter()
         .map(|p| placement.to_inertial(&Vector3::from(*p)))
         .collect();
-    bounds::check_samples(scene, &waypoints, config, hold)
+    check_reach(
+        setup.model,
+        &BasePose::identity(),
+        &waypoints,
+        setup.reach_fraction,
+    )
+    .map_err(|e| core_error(scene, &e))?;
+    bounds::check_samples(scene, &waypoints, &setup.config, setup.hold)
 }
 
 /// What [`track`] runs with.
