@@ -6,7 +6,7 @@ release build of host-sim. For each scene it plans with OMPL's RRT* for --time s
 seed, simplifies the path with OMPL's PathSimplifier, and checks the result with an exact
 closed segment test against the inflated obstacles (the same rule as SPEC section 2; the
 motion validator given to OMPL uses that same exact test, so OMPL's paths are held to our
-validity rule). Then it runs `host-sim plan SCENE --algorithm optimal --smooth --json` and
+validity rule). Then it runs `host-sim plan SCENE --objective length --algorithm optimal --smooth --json` and
 prints both.
 
     pip install ompl
@@ -150,7 +150,7 @@ def ompl_plan(scene, seed, seconds):
 
 def ours(scene_path, host_sim):
     out = subprocess.run(
-        [host_sim, "plan", scene_path, "--algorithm", "optimal", "--smooth", "--json"],
+        [host_sim, "plan", scene_path, "--objective", "length", "--algorithm", "optimal", "--smooth", "--json"],
         check=True,
         capture_output=True,
         text=True,

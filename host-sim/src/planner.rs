@@ -370,14 +370,22 @@ pub struct SmoothOutcome {
 pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutcome), CliError> {
     use spacearm_core::smooth::{SmoothConfig, smooth, smooth_screened};
     let mut population = Vec::new();
-    let out = run_inner(p, req, Some(&mut population))?;
+    // The optimum's path comes from the corridor search's own sweeps (the same path, bit for
+    // bit, as `run`'s: `Swept::optimum_path`), so the DP is not swept twice.
+    let (out, corridors) = if req.method == Algorithm::Optimal {
+        let t = Instant::now();
+        let (path, corridors) = dp_corridors(p)?;
+        let millis = t.elapsed().as_secs_f64() * 1e3;
+        (outcome_of(p, &path, 0, Vec::new(), millis), corridors)
+    } else {
+        (run_inner(p, req, Some(&mut population))?, Vec::new())
+    };
     let t = Instant::now();
     let config = SmoothConfig::new();
     let bad = |e: spacearm_core::smooth::SmoothError| {
         CliError::internal(format!("smoothing failed: {e}"))
     };
     let (smoothed, rank, candidates) = if population.is_empty() {
-        let corridors = dp_corridors(p)?;
         if corridors.is_empty() {
             let s: spacearm_core::smooth::Smoothed<SMOOTH_WAYPOINTS> =
                 smooth(&p.file.scene, &out.world, &config).map_err(bad)?;
@@ -428,11 +436,16 @@ pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutco
 /// count (`smooth_screened`): on 20 random tuning scenes 4 picked the same candidates as 32.
 pub const SMOOTH_SCREEN_ROUNDS: u8 = 4;
 
-/// The best paths of up to [`SMOOTH_CORRIDORS`] distinct corridors of the grid, shortest first
-/// (the first is the grid optimum): [`spacearm_core::optimum::Corridors`].
-fn dp_corridors(p: &Prepared) -> Result<Vec<Vec<u8>>, CliError> {
-    // Both scratches (about 0.6 MB each) pass through the stack in a debug build: on a thread
-    // of its own with room for them, whatever the caller's stack (a test's is 2 MB).
+/// The grid optimum and the best paths of up to [`SMOOTH_CORRIDORS`] distinct corridors of
+/// the grid, shortest first (the first is the optimum's): [`spacearm_core::optimum::Corridors`].
+fn dp_corridors(p: &Prepared) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {
+    // Both scratches (about 0.6 MB each) pass through the stack in a debug build: there on a
+    // thread of its own with room for them, whatever the caller's stack (a test's is 2 MB).
+    // A release build boxes them in place; a thread there would cost more than both sweeps
+    // (its start waits for a core on a loaded machine: 15-36 ms measured against ~1 ms).
+    if !cfg!(debug_assertions) {
+        return corridors_on_this_thread(p);
+    }
     std::thread::scope(|s| {
         std::thread::Builder::new()
             .stack_size(32 << 20)
@@ -443,17 +456,19 @@ fn dp_corridors(p: &Prepared) -> Result<Vec<Vec<u8>>, CliError> {
     })
 }
 
-fn corridors_on_this_thread(p: &Prepared) -> Result<Vec<Vec<u8>>, CliError> {
+fn corridors_on_this_thread(p: &Prepared) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {
     use spacearm_core::optimum::{CorridorConfig, Corridors};
     let mut dp = Box::new(HostOptimum::new());
     let mut fw = Box::new(Corridors::new());
-    let swept = fw
-        .sweep(&mut dp, &p.grid)
-        .map_err(|e| CliError::input(format!("{}: {e}", p.file.path.display())))?;
+    let refused = |e: spacearm_core::optimum::OptimumError| {
+        CliError::input(format!("{}: {e}", p.file.path.display()))
+    };
+    let swept = fw.sweep(&mut dp, &p.grid).map_err(refused)?;
+    let optimum: HostPath = swept.optimum_path().map_err(refused)?;
     let kept = swept.distinct::<SMOOTH_CORRIDORS, { spacearm_core::reference::HOST_MOVES }>(
         &CorridorConfig::new(),
     );
-    Ok(kept.iter().map(|m| m.to_vec()).collect())
+    Ok((optimum, kept.iter().map(|m| m.to_vec()).collect()))
 }
 
 /// Waypoint capacity of a smoothed path on the host (the host grid's longest path).

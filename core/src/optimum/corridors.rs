@@ -13,7 +13,6 @@
 
 use super::{GridOptimum, OptimumError};
 use crate::grid::Grid;
-#[cfg(test)]
 use crate::path::GridPath;
 use heapless::Vec;
 
@@ -158,6 +157,13 @@ impl<const P: usize, const L: usize, const W: usize> Swept<'_, P, L, W> {
     /// The grid optimum's length.
     pub fn optimum(&self) -> f64 {
         self.optimum
+    }
+
+    /// The grid optimum's path from these sweeps: [`GridOptimum::solve`]'s path (the
+    /// backward sweep's choices from the start), without a third sweep for it.
+    pub fn optimum_path<const M: usize>(&self) -> Result<GridPath<M>, OptimumError> {
+        let moves = self.path_through::<M>(self.grid.start())?;
+        GridPath::from_moves(self.grid, &moves).ok_or(OptimumError::PathTooLong)
     }
 
     /// Length of the best valid path through grid point `g` (`None` if `g` is not live).
@@ -331,6 +337,10 @@ mod tests {
         let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
         let mut fw = Box::new(Corridors::new());
         let swept = fw.sweep(&mut dp, &g).unwrap();
+        // The swept scratch gives the optimum's own path, bit for bit.
+        let again: SmallPath = swept.optimum_path().unwrap();
+        assert_eq!(again.points(), best.points());
+        assert_eq!(again.length().to_bits(), best.length().to_bits());
         // The sweep adds from the goal back, a path's length from the start on.
         assert!((swept.optimum() - best.length()).abs() <= 1e-12 * best.length());
         // Every point of the optimum is passed by a path of the optimum's length, and the
