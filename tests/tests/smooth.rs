@@ -1,7 +1,7 @@
-//! Path smoothing (issue 8): every smoothed path is checked by an independent geometry
-//! written here (face planes recomputed from the raw vertex lists by brute force over vertex
-//! triples, inflated by the clearance, a closed Cyrus–Beck clip, and dense point sampling),
-//! never by the core's `intersects_segment`.
+//! Path smoothing (issue 8): every smoothed path is checked by the tests library's
+//! independent geometry (`spacearm_tests::Hull`: face planes recomputed from the raw vertex
+//! lists by brute force over vertex triples, inflated by the clearance, a closed clip and 257
+//! samples per segment), never by the core's `intersects_segment`.
 
 use host_sim::planner::{Prepared, Request, SMOOTH_WAYPOINTS, run, run_smoothed};
 use host_sim::scene_file::SceneFile;
@@ -11,110 +11,19 @@ use spacearm_core::scene::{MainAxis, Scene, SceneParams};
 use spacearm_core::smooth::{
     SmoothConfig, SmoothError, Smoothed, polyline_length, smooth, smooth_best_of,
 };
+use spacearm_tests::{Hull, P3, Verdict, dist};
 use std::path::{Path, PathBuf};
 
-type P3 = [f64; 3];
-
-fn sub(a: P3, b: P3) -> P3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot(a: P3, b: P3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: P3, b: P3) -> P3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn dist(a: P3, b: P3) -> f64 {
-    dot(sub(a, b), sub(a, b)).sqrt()
-}
-
-/// An inflated convex hull as half-spaces `n·p <= d` (unit `n`).
-struct Hull {
-    planes: Vec<(P3, f64)>,
-}
-
-impl Hull {
-    /// Every plane through three vertices with all vertices on one side is a face plane
-    /// (duplicates from coplanar quadruples are merged), pushed out by `clearance`.
-    fn new(verts: &[P3], clearance: f64) -> Hull {
-        let mut planes: Vec<(P3, f64)> = Vec::new();
-        let n = verts.len();
-        for i in 0..n {
-            for j in i + 1..n {
-                for k in j + 1..n {
-                    let c = cross(sub(verts[j], verts[i]), sub(verts[k], verts[i]));
-                    let len = dot(c, c).sqrt();
-                    if len < 1e-9 {
-                        continue;
-                    }
-                    let mut nrm = [c[0] / len, c[1] / len, c[2] / len];
-                    let mut d = dot(nrm, verts[i]);
-                    let side: Vec<f64> = verts.iter().map(|v| dot(nrm, *v) - d).collect();
-                    let above = side.iter().any(|s| *s > 1e-9);
-                    let below = side.iter().any(|s| *s < -1e-9);
-                    if above && below {
-                        continue;
-                    }
-                    if above {
-                        nrm = [-nrm[0], -nrm[1], -nrm[2]];
-                        d = -d;
-                    }
-                    let dup = planes
-                        .iter()
-                        .any(|(m, e)| dist(*m, nrm) < 1e-9 && (e - d).abs() < 1e-9);
-                    if !dup {
-                        planes.push((nrm, d));
-                    }
-                }
-            }
-        }
-        assert!(planes.len() >= 4, "degenerate hull");
-        Hull {
-            planes: planes
-                .into_iter()
-                .map(|(n, d)| (n, d + clearance))
-                .collect(),
-        }
-    }
-
-    fn contains(&self, p: P3) -> bool {
-        self.planes.iter().all(|(n, d)| dot(*n, p) <= *d)
-    }
-
-    /// Closed segment test by clipping [0, 1] against every half-space.
-    fn touches(&self, a: P3, b: P3) -> bool {
-        let dir = sub(b, a);
-        let (mut t0, mut t1) = (0.0f64, 1.0f64);
-        for (n, d) in &self.planes {
-            let num = d - dot(*n, a);
-            let den = dot(*n, dir);
-            if den == 0.0 {
-                if num < 0.0 {
-                    return false;
-                }
-            } else if den > 0.0 {
-                t1 = t1.min(num / den);
-            } else {
-                t0 = t0.max(num / den);
-            }
-            if t0 > t1 {
-                return false;
-            }
-        }
-        true
-    }
-}
-
-/// The independent world: inflated hulls and bounds.
+/// The independent world: the tests library's inflated hulls (face planes recomputed by brute
+/// force over vertex triples, closed clip plus 257 samples per segment) and the bounds.
 struct World {
     hulls: Vec<Hull>,
     min: P3,
     max: P3,
 }
+
+/// Margin of the hull verdicts: a smoothed path keeps far more, so no touch is accepted.
+const EPS: f64 = 1e-9;
 
 impl World {
     fn of(scene: &Scene) -> World {
@@ -125,7 +34,7 @@ impl World {
                 .iter()
                 .map(|o| {
                     let v: Vec<P3> = o.shape.vertices().iter().map(|v| [v.x, v.y, v.z]).collect();
-                    Hull::new(&v, p.clearance)
+                    Hull::new(&v, p.clearance).expect("a hull of the scene's vertices")
                 })
                 .collect(),
             min: p.bounds_min,
@@ -133,31 +42,21 @@ impl World {
         }
     }
 
-    /// Valid: inside the bounds (1e-9 tolerance), no segment touches an inflated hull, and
-    /// no sample along any segment is inside one.
+    /// Valid: inside the bounds (1e-9 tolerance) and every segment clearly clear of every
+    /// inflated hull.
     fn check(&self, pts: &[P3]) -> Result<(), String> {
         for (i, p) in pts.iter().enumerate() {
             for c in 0..3 {
-                if !(p[c] >= self.min[c] - 1e-9 && p[c] <= self.max[c] + 1e-9) {
+                if !(p[c] >= self.min[c] - EPS && p[c] <= self.max[c] + EPS) {
                     return Err(format!("point {i} {p:?} outside the bounds"));
                 }
             }
         }
         for (i, w) in pts.windows(2).enumerate() {
             for (h, hull) in self.hulls.iter().enumerate() {
-                if hull.touches(w[0], w[1]) {
-                    return Err(format!("segment {i} touches obstacle {h}"));
-                }
-                for s in 0..=256 {
-                    let t = s as f64 / 256.0;
-                    let q = [
-                        w[0][0] + (w[1][0] - w[0][0]) * t,
-                        w[0][1] + (w[1][1] - w[0][1]) * t,
-                        w[0][2] + (w[1][2] - w[0][2]) * t,
-                    ];
-                    if hull.contains(q) {
-                        return Err(format!("segment {i} sample {s} inside obstacle {h}"));
-                    }
+                let v = hull.segment(w[0], w[1], EPS);
+                if v != Verdict::Clear {
+                    return Err(format!("segment {i} meets obstacle {h} ({v:?})"));
                 }
             }
         }
@@ -206,7 +105,7 @@ fn checker_rejects_a_corner_cut_and_accepts_a_detour() {
     let scene = paper_scene().unwrap();
     let w = World::of(&scene);
     assert_eq!(w.hulls.len(), 3);
-    assert!(w.hulls.iter().all(|h| h.planes.len() == 6));
+    assert!(w.hulls.iter().all(|h| h.faces.len() == 6));
     // The straight line S -> G crosses the obstacles.
     assert!(w.check(&[[1.0, 4.0, 2.0], [21.0, 14.0, 1.0]]).is_err());
     // High above everything is free.
