@@ -47,41 +47,20 @@ fn segment_clip_handles_touching_and_parallel_segments() {
         })
         .collect();
     let h = Hull::new(&cube, 0.0).unwrap();
-    // Through the middle.
-    assert_eq!(
-        h.segment([-1., 0.5, 0.5], [2., 0.5, 0.5], 1e-9),
-        Verdict::Hit
-    );
-    // Along a face: touching.
-    assert_eq!(
-        h.segment([1.0, -1., 0.5], [1.0, 2., 0.5], 1e-9),
-        Verdict::Ambiguous
-    );
-    // Parallel, outside.
-    assert_eq!(
-        h.segment([1.1, -1., 0.5], [1.1, 2., 0.5], 1e-9),
-        Verdict::Clear
-    );
-    // Stops short of the cube.
-    assert_eq!(
-        h.segment([-2., 0.5, 0.5], [-0.1, 0.5, 0.5], 1e-9),
-        Verdict::Clear
-    );
-    // Diagonal past a corner, missing it.
-    assert_eq!(
-        h.segment([1.2, -0.5, 0.5], [2.0, 0.3, 0.5], 1e-9),
-        Verdict::Clear
-    );
-    // Diagonal through the edge at (1, 0): touching only.
-    assert_eq!(
-        h.segment([0.5, -0.5, 0.5], [1.5, 0.5, 0.5], 1e-9),
-        Verdict::Ambiguous
-    );
-    // Diagonal cutting the corner region, both ends outside.
-    assert_eq!(
-        h.segment([0.5, -0.4, 0.5], [1.5, 0.6, 0.5], 1e-9),
-        Verdict::Hit
-    );
+    use Verdict::{Ambiguous, Clear, Hit};
+    #[rustfmt::skip]
+    let cases = [
+        ("through the middle", [-1., 0.5, 0.5], [2., 0.5, 0.5], Hit),
+        ("along a face: touching", [1.0, -1., 0.5], [1.0, 2., 0.5], Ambiguous),
+        ("parallel, outside", [1.1, -1., 0.5], [1.1, 2., 0.5], Clear),
+        ("stops short of the cube", [-2., 0.5, 0.5], [-0.1, 0.5, 0.5], Clear),
+        ("diagonal past a corner, missing it", [1.2, -0.5, 0.5], [2.0, 0.3, 0.5], Clear),
+        ("diagonal through the edge at (1, 0): touching", [0.5, -0.5, 0.5], [1.5, 0.5, 0.5], Ambiguous),
+        ("diagonal cutting the corner, ends outside", [0.5, -0.4, 0.5], [1.5, 0.6, 0.5], Hit),
+    ];
+    for (what, a, b, want) in cases {
+        assert_eq!(h.segment(a, b, 1e-9), want, "{what}");
+    }
 }
 
 #[test]

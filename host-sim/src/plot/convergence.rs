@@ -2,7 +2,7 @@
 //! iteration, averaged over runs, with the runs' min–max band, and the optimum as a
 //! horizontal line.
 
-use super::{FONT, Figure, OPTIMAL, err, house_mesh, padded, tick};
+use super::{FONT, Figure, OPTIMAL, err, house_legend, house_mesh, padded, tick};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -171,15 +171,7 @@ impl Figure for ConvergenceFigure {
                     PathElement::new(vec![(x, y), (x + 24, y)], OPTIMAL.stroke_width(2))
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .margin(12)
-            .label_font((FONT, 15))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK.mix(0.4))
-            .draw()
-            .map_err(err)
+        house_legend(&mut chart, SeriesLabelPosition::UpperRight, 12, 15)
     }
 }
 

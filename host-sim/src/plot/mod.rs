@@ -134,6 +134,29 @@ where
         .axis_desc_style((FONT, size + 2))
 }
 
+/// The house legend: the series labels at `position`, `size` pt, on a translucent white card
+/// with a thin border (`margin` px from the plot's corner).
+pub fn house_legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    margin: u32,
+    size: u32,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    CT: plotters::coord::CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .margin(margin)
+        .label_font((FONT, size))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK.mix(0.4))
+        .draw()
+        .map_err(err)
+}
+
 /// A tick label: at most three decimals, without trailing zeros (`2`, `2.5`, `0.125`).
 pub fn tick(v: &f64) -> String {
     let s = format!("{:.3}", v + 0.0); // `+ 0.0`: no "-0"

@@ -4,7 +4,7 @@
 //! Right, the end-effector's distance to the nearest obstacle over time, with the clearance.
 
 use super::scene::hull_2d;
-use super::{FONT, Figure, OBSTACLE, err, house_mesh, padded, tick};
+use super::{FONT, Figure, OBSTACLE, err, house_legend, house_mesh, padded, tick};
 use crate::planner::Prepared;
 use crate::simulate::SimRun;
 use crate::simulate::clearance::{Executed, distance};
@@ -196,15 +196,7 @@ impl MotionFigure {
                     + Text::new("G", (6, -16), font),
             ])
             .map_err(err)?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .margin(10)
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK.mix(0.4))
-            .draw()
-            .map_err(err)
+        house_legend(&mut chart, SeriesLabelPosition::UpperLeft, 10, 13)
     }
 
     fn draw_distance<DB: DrawingBackend>(
@@ -257,15 +249,7 @@ impl MotionFigure {
                 )))
                 .map_err(err)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .margin(10)
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK.mix(0.4))
-            .draw()
-            .map_err(err)
+        house_legend(&mut chart, SeriesLabelPosition::UpperRight, 10, 13)
     }
 }
 

@@ -2,7 +2,7 @@
 //! planned paths, in an oblique 3D view (left) with top (x–y) and side (x–z) projections
 //! (right), the projections at one common scale.
 
-use super::{FONT, Figure, OBSTACLE, err, house_mesh, padded, tick};
+use super::{FONT, Figure, OBSTACLE, err, house_legend, house_mesh, padded, tick};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use spacearm_core::geometry::ConvexPolyhedron;
@@ -248,15 +248,7 @@ impl SceneFigure {
                 });
         }
         markers!(chart, up(&self.start), up(&self.goal));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .margin(12)
-            .label_font((FONT, 15))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK.mix(0.4))
-            .draw()
-            .map_err(err)
+        house_legend(&mut chart, SeriesLabelPosition::UpperLeft, 12, 15)
     }
 
     fn draw_view<DB: DrawingBackend>(
@@ -391,49 +383,4 @@ impl Figure for SceneFigure {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_frustum_has_twelve_edges_and_a_tetrahedron_six() {
-        let frustum = ConvexPolyhedron::from_vertices(&[
-            [4., 4., 1.],
-            [4., 8., 1.],
-            [8., 4., 1.],
-            [8., 8., 1.],
-            [5., 5., 4.],
-            [7., 5., 4.],
-            [5., 7., 4.],
-            [7., 7., 4.],
-        ])
-        .unwrap();
-        let edges = hull_edges(&frustum);
-        assert_eq!(edges.len(), 12);
-        // No diagonal of a face: every edge is axis-aligned in x or y, or a slanted side.
-        let tet = ConvexPolyhedron::from_vertices(&[
-            [0., 0., 0.],
-            [1., 0., 0.],
-            [0., 1., 0.],
-            [0., 0., 1.],
-        ])
-        .unwrap();
-        assert_eq!(hull_edges(&tet).len(), 6);
-    }
-
-    #[test]
-    fn an_interior_point_makes_no_edge() {
-        let cube_and_centre: Vec<[f64; 3]> = (0..8)
-            .map(|i| [f64::from(i & 1), f64::from((i >> 1) & 1), f64::from(i >> 2)])
-            .chain(std::iter::once([0.5, 0.5, 0.5]))
-            .collect();
-        let cube = ConvexPolyhedron::from_vertices(&cube_and_centre).unwrap();
-        assert_eq!(hull_edges(&cube).len(), 12);
-    }
-
-    #[test]
-    fn the_2d_hull_of_a_square_with_its_centre_is_the_square() {
-        let h = hull_2d(vec![(0., 0.), (1., 0.), (0.5, 0.5), (1., 1.), (0., 1.)]);
-        assert_eq!(h.len(), 4);
-        assert!(!h.contains(&(0.5, 0.5)));
-    }
-}
+mod tests;

@@ -62,6 +62,20 @@ where
 }
 
 /// A time-axis range that is never empty.
+/// The builder of one time panel: `caption` at 17 pt, the house margins and label areas.
+fn panel<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: impl AsRef<str>,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut b = ChartBuilder::on(area);
+    b.caption(caption, (FONT, 17))
+        .margin(8)
+        .margin_right(16)
+        .x_label_area_size(40)
+        .y_label_area_size(64);
+    b
+}
+
 fn time_range(t: (f64, f64)) -> std::ops::Range<f64> {
     if t.1 > t.0 {
         t.0..t.1
@@ -90,12 +104,7 @@ impl TrackFigure {
         });
         let x = time_range(self.time);
         let y = padded(lo, hi, 0.05);
-        let mut chart = ChartBuilder::on(&chart_area)
-            .caption("joint angles", (FONT, 17))
-            .margin(8)
-            .margin_right(16)
-            .x_label_area_size(40)
-            .y_label_area_size(64)
+        let mut chart = panel(&chart_area, "joint angles")
             .build_cartesian_2d(x.clone(), y.clone())
             .map_err(err)?;
         house_mesh(&mut chart.configure_mesh(), 13)
@@ -164,17 +173,12 @@ impl TrackFigure {
         let hi_e = hi.log10().ceil().max(lo_e + 2.0);
         let y = 10f64.powf(lo_e)..10f64.powf(hi_e);
         let x = time_range(self.time);
-        let mut chart = ChartBuilder::on(&chart_area)
-            .caption(
-                format!("end-effector position error (max {:.2e} m)", self.max_error),
-                (FONT, 17),
-            )
-            .margin(8)
-            .margin_right(16)
-            .x_label_area_size(40)
-            .y_label_area_size(64)
-            .build_cartesian_2d(x, y.clone().log_scale())
-            .map_err(err)?;
+        let mut chart = panel(
+            &chart_area,
+            format!("end-effector position error (max {:.2e} m)", self.max_error),
+        )
+        .build_cartesian_2d(x, y.clone().log_scale())
+        .map_err(err)?;
         house_mesh(&mut chart.configure_mesh(), 13)
             .x_desc("time (s)")
             .y_desc("position error (m, log)")
@@ -204,20 +208,15 @@ impl TrackFigure {
             });
         let x = time_range(self.time);
         let y = padded(lo, hi, 0.05);
-        let mut chart = ChartBuilder::on(&chart_area)
-            .caption(
-                format!(
-                    "base attitude drift from the initial attitude (max {:.2}°)",
-                    self.max_drift_deg
-                ),
-                (FONT, 17),
-            )
-            .margin(8)
-            .margin_right(16)
-            .x_label_area_size(40)
-            .y_label_area_size(64)
-            .build_cartesian_2d(x, y.clone())
-            .map_err(err)?;
+        let mut chart = panel(
+            &chart_area,
+            format!(
+                "base attitude drift from the initial attitude (max {:.2}°)",
+                self.max_drift_deg
+            ),
+        )
+        .build_cartesian_2d(x, y.clone())
+        .map_err(err)?;
         house_mesh(&mut chart.configure_mesh(), 13)
             .x_desc("time (s)")
             .y_desc("base attitude (deg)")
@@ -273,17 +272,14 @@ impl TrackFigure {
             .fold(f64::INFINITY, f64::min);
         let x = time_range(self.time);
         let y = padded(lo, hi, 0.05);
-        let mut chart = ChartBuilder::on(&chart_area)
-            .caption(
-                format!("smallest link-to-obstacle clearance (min {min:.1} mm, required {required:.1} mm)"),
-                (FONT, 17),
-            )
-            .margin(8)
-            .margin_right(16)
-            .x_label_area_size(40)
-            .y_label_area_size(64)
-            .build_cartesian_2d(x.clone(), y.clone())
-            .map_err(err)?;
+        let mut chart = panel(
+            &chart_area,
+            format!(
+                "smallest link-to-obstacle clearance (min {min:.1} mm, required {required:.1} mm)"
+            ),
+        )
+        .build_cartesian_2d(x.clone(), y.clone())
+        .map_err(err)?;
         house_mesh(&mut chart.configure_mesh(), 13)
             .x_desc("time (s)")
             .y_desc("clearance (mm)")
