@@ -118,9 +118,9 @@ pub fn track_path(
 }
 
 /// Refuses, before any work, what [`track`] would refuse on `path` (scene units, placed by
-/// `workspace`): a waypoint beyond `setup`'s reach, then more control periods than the bound
-/// of [`bounds`]. The arm objective calls it on the length plan's path before its planner
-/// tracks many candidates, so its refusals read as the length objective's.
+/// `workspace`): a waypoint beyond `setup`'s reach, then more control periods than allowed.
+/// The arm objective calls it on the length plan's path before its planner tracks many
+/// candidates, so its refusals read as the length objective's.
 pub fn check_work(
     setup: &TrackSetup<'_>,
     scene: &SceneFile,

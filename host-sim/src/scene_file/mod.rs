@@ -12,16 +12,22 @@ use crate::exact::Exact;
 use crate::files::read_text;
 use crate::limits::MAX_INPUT_BYTES;
 use crate::scene_motion::{FileChange, FileMotion, FileReplan, Motion, MovingKeys};
-use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use spacearm_core::colony::ColonyConfig;
 use spacearm_core::geometry::vec3;
 use spacearm_core::params::{Choice, MainAxis, Objective, Preset, SceneParams};
 use spacearm_core::scene::{Scene, SceneError, SceneField};
-use spacearm_core::tracking::{Placement, TrackError};
-use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
+
+mod locate;
+mod objective;
+mod workspace;
+
+use locate::{FieldSpans, Locator, key_on_line, line_of, located};
+use objective::{FileObjective, arm_weights};
+use workspace::FileWorkspace;
+pub use workspace::Workspace;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -40,107 +46,6 @@ struct FileScene {
     motion: Option<Spanned<FileMotion>>,
     #[serde(default)]
     replan: Option<Spanned<FileReplan>>,
-}
-
-/// The optional `[objective]` table (SPEC §7): the objective a command uses by default.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FileObjective {
-    #[serde(default)]
-    kind: Option<Spanned<String>>,
-    /// Scene length units per degree of predicted base rotation (docs/armplan.md).
-    #[serde(default)]
-    attitude_weight: Option<Spanned<f64>>,
-    /// Scene length units per point a whole clearance band too close.
-    #[serde(default)]
-    clearance_weight: Option<Spanned<f64>>,
-    /// Width of the clearance band (m).
-    #[serde(default)]
-    clearance_band: Option<Spanned<f64>>,
-    /// Candidate paths the look-ahead checks.
-    #[serde(default)]
-    candidates: Option<Spanned<u32>>,
-}
-
-/// The arm objective's weights of an `[objective]` table (each checked: finite, in range).
-fn arm_weights(path: &Path, text: &str, o: Option<&FileObjective>) -> Result<ArmWeights, CliError> {
-    let mut w = ArmWeights::DEFAULT;
-    let Some(o) = o else { return Ok(w) };
-    let check = |v: &Spanned<f64>, name: &str, lo: f64, hi: f64| {
-        let x = *v.get_ref();
-        if x.is_finite() && (lo..=hi).contains(&x) {
-            Ok(x)
-        } else {
-            Err(located(
-                path,
-                Some(line_of(text, v.span().start)),
-                &format!("objective.{name}: expected a number in [{lo}, {hi}], found {x}"),
-            ))
-        }
-    };
-    if let Some(v) = &o.attitude_weight {
-        w.attitude_per_deg = check(v, "attitude_weight", 0.0, 1e3)?;
-    }
-    if let Some(v) = &o.clearance_weight {
-        w.clearance_weight = check(v, "clearance_weight", 0.0, 1e3)?;
-    }
-    if let Some(v) = &o.clearance_band {
-        w.band_m = check(v, "clearance_band", 1e-4, 1.0)?;
-    }
-    if let Some(v) = &o.candidates {
-        let n = *v.get_ref();
-        if !(1..=64).contains(&n) {
-            return Err(located(
-                path,
-                Some(line_of(text, v.span().start)),
-                &format!("objective.candidates: expected 1 to 64, found {n}"),
-            ));
-        }
-        w.candidates = n as usize;
-    }
-    Ok(w)
-}
-
-/// The optional `[workspace]` table: where the scene sits in the arm's inertial frame.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FileWorkspace {
-    scale: f64,
-    origin: Exact<f64, 3>,
-    #[serde(default)]
-    rotation: Option<Exact<Exact<f64, 3>, 3>>,
-}
-
-/// Scale and placement of a scene in the arm's workspace (`[workspace]`, issue 5): a scene
-/// point `p` is at `origin + scale · rotation · p` in the inertial frame (metres).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Workspace {
-    /// Metres per scene unit.
-    pub scale: f64,
-    /// Inertial position of the scene origin (m).
-    pub origin: [f64; 3],
-    /// Rotation from scene axes to inertial axes, as rows (default: identity).
-    pub rotation: [[f64; 3]; 3],
-}
-
-impl Workspace {
-    /// The core's checked placement of this table: what `track` uses, and what the loader
-    /// checks so that a bad table is refused by every command, at its line.
-    pub fn placement(&self) -> Result<Placement<f64>, TrackError> {
-        let rotation = Matrix3::from_fn(|i, j| self.rotation[i][j]);
-        Placement::new_checked(self.scale, Vector3::from(self.origin), rotation)
-    }
-
-    /// The placement of the paper scene (`scenes/paper.toml`), also used by a scene without
-    /// a `[workspace]` table: 0.05 m per unit; scene x → inertial y, scene y → inertial z,
-    /// scene z → inertial x; scene origin at (2.05, −0.55, 0.55) m. The paper's planned paths
-    /// then lie 2.1–2.3 m from the shoulder (reach 3.16 m) and the whole box within 2.83 m,
-    /// with the elbow bent 85–93° (docs/tracking.md).
-    pub const PAPER: Workspace = Workspace {
-        scale: 0.05,
-        origin: [2.05, -0.55, 0.55],
-        rotation: [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
-    };
 }
 
 #[derive(Deserialize)]
@@ -225,29 +130,6 @@ pub struct SceneFile {
     pub arm_weights: ArmWeights,
     /// Points errors found later (grid build, reachability) at the right line.
     locator: Locator,
-}
-
-/// The file's text and the spans of its fields.
-#[derive(Clone, Debug)]
-struct Locator {
-    path: PathBuf,
-    text: String,
-    spans: FieldSpans,
-    /// The file index of each static obstacle (moving ones are not in the static scene).
-    statics: Vec<usize>,
-}
-
-#[derive(Clone, Debug, Default)]
-struct FieldSpans {
-    grid: Range<usize>,
-    bounds: Range<usize>,
-    spacing: Range<usize>,
-    window: Range<usize>,
-    clearance: Range<usize>,
-    start: Range<usize>,
-    goal: Range<usize>,
-    obstacles: Vec<Range<usize>>,
-    workspace: Option<Range<usize>>,
 }
 
 impl SceneFile {
@@ -424,61 +306,6 @@ impl SceneFile {
     }
 }
 
-impl Locator {
-    /// A static scene's error, its obstacle index the file's.
-    fn scene_error(&self, e: SceneError) -> CliError {
-        let e = crate::scene_motion::remap(e, &self.statics);
-        self.field_error(e.field(), &e.to_string())
-    }
-
-    /// The moving obstacles and the `[motion]` and `[replan]` tables.
-    fn motion(
-        &self,
-        file: &FileScene,
-        clearance: f64,
-        start: [f64; 3],
-    ) -> Result<Motion, CliError> {
-        let locate = |at: usize, msg: &str| located(&self.path, Some(line_of(&self.text, at)), msg);
-        let mut movers = Vec::new();
-        for (i, o) in file.obstacles.iter().enumerate() {
-            let keys = o.get_ref().moving();
-            if keys.is_moving() {
-                let v: Vec<[f64; 3]> = o
-                    .get_ref()
-                    .vertices
-                    .iter()
-                    .map(|v| v.into_inner())
-                    .collect();
-                movers.push(crate::scene_motion::mover(
-                    i,
-                    &v,
-                    &keys,
-                    o.span(),
-                    clearance,
-                    &locate,
-                )?);
-            }
-        }
-        crate::scene_motion::check_start(&movers, start, &self.spans.obstacles, &locate)?;
-        crate::scene_motion::load(file.motion.as_ref(), file.replan.as_ref(), movers, &locate)
-    }
-
-    fn field_error(&self, field: SceneField, message: &str) -> CliError {
-        let s = &self.spans;
-        let span = match field {
-            SceneField::Bounds => &s.bounds,
-            SceneField::Spacing => &s.spacing,
-            SceneField::Window => &s.window,
-            SceneField::Clearance => &s.clearance,
-            SceneField::Start => &s.start,
-            SceneField::Goal => &s.goal,
-            SceneField::Obstacle(i) => s.obstacles.get(usize::from(i)).unwrap_or(&s.grid),
-            _ => &s.grid,
-        };
-        located(&self.path, Some(line_of(&self.text, span.start)), message)
-    }
-}
-
 fn colony_settings(
     path: &Path,
     text: &str,
@@ -546,25 +373,4 @@ pub fn check_name(name: &str) -> Result<(), String> {
         ));
     }
     Ok(())
-}
-
-/// The key assigned on a 1-based line (`key = ...`), to name the field of a parse error.
-fn key_on_line(text: &str, line: usize) -> Option<String> {
-    let l = text.lines().nth(line.checked_sub(1)?)?;
-    let (key, _) = l.split_once('=')?;
-    let key = key.trim();
-    (!key.is_empty() && !key.starts_with('#')).then(|| key.to_string())
-}
-
-/// 1-based line of byte offset `at`.
-fn line_of(text: &str, at: usize) -> usize {
-    text.get(..at).map_or(1, |s| s.matches('\n').count() + 1)
-}
-
-fn located(path: &Path, line: Option<usize>, message: &str) -> CliError {
-    let msg = message.replace('\n', " ");
-    match line {
-        Some(l) => CliError::input(format!("{}:{l}: {msg}", path.display())),
-        None => CliError::input(format!("{}: {msg}", path.display())),
-    }
 }
