@@ -20,6 +20,9 @@
 //! a scripted ground station move it by); the planner learns of a change only through the
 //! next update.
 
+mod fast;
+#[cfg(test)]
+mod fast_tests;
 mod movers;
 #[cfg(test)]
 mod movers_tests;

@@ -8,11 +8,13 @@
 //! tested per candidate, by its own box first and then exactly (`sweep`), slice by slice of
 //! the quintic law.
 
+mod dynamic;
+
+use super::fast::Fast;
 use super::sweep::{Rect, rect_hits};
-use super::{Dynamic, MotionError, Timing};
+use super::{MotionError, Timing};
 use crate::geometry::{Aabb, ConvexPolyhedron, Plane, Vec3};
 use crate::grid::Grid;
-use crate::law;
 use heapless::Vec;
 
 /// Time slices of a move for the exact test: the progress of the quintic law at `τ = k/4`.
@@ -43,6 +45,11 @@ impl<const F: usize> Shape<F> {
     /// The face planes.
     pub fn faces(&self) -> &[Plane] {
         &self.faces
+    }
+
+    /// The solid's box at its place of `t = 0`.
+    pub fn bounds(&self) -> &Aabb {
+        &self.bounds
     }
 
     /// Closed containment of `p` after a translation by `shift`.
@@ -83,11 +90,18 @@ pub struct Movers<const M: usize, const F: usize> {
     axes: [Vec3; 3],
     reach: Aabb,
     generation: Option<u32>,
+    fast: Fast<M, F>,
+    /// Units the certificates settled and units left to the exact test (tests only).
+    #[cfg(test)]
+    pub(in crate::motion) tally: core::cell::Cell<[u64; 2]>,
 }
 
 impl<const M: usize, const F: usize> Movers<M, F> {
+    const FITS: () = assert!(M <= 32, "at most 32 moving obstacles (one bit each)");
+
     /// None, unbound; `const` so it can be a `static`.
     pub const fn new() -> Self {
+        let () = Self::FITS;
         Movers {
             shapes: Vec::new(),
             states: [MoverState::STILL; M],
@@ -97,8 +111,15 @@ impl<const M: usize, const F: usize> Movers<M, F> {
             guard_period: 0.0,
             timing: Timing::new(),
             axes: [Vec3::new(0.0, 0.0, 0.0); 3],
-            reach: Aabb::empty(),
+            // All zero bits until `bind` (only read after it): a `static` of it is in .bss.
+            reach: Aabb {
+                min: Vec3::new(0.0, 0.0, 0.0),
+                max: Vec3::new(0.0, 0.0, 0.0),
+            },
             generation: None,
+            fast: Fast::new(),
+            #[cfg(test)]
+            tally: core::cell::Cell::new([0; 2]),
         }
     }
 
@@ -125,6 +146,14 @@ impl<const M: usize, const F: usize> Movers<M, F> {
             min: reach.min.inf(&Vec3::zeros()) - tol,
             max: reach.max.sup(&Vec3::zeros()) + tol,
         };
+        let origin = frame.world([0, 0, 0]);
+        let (axes, reach) = (self.axes, self.reach);
+        self.fast
+            .bind(&origin, &axes, &reach, frame.dims(), &self.shapes);
+        for o in 0..grid.offsets().count() {
+            self.fast
+                .set_duration(o, self.timing.duration(grid.offsets(), o));
+        }
         self.generation = Some(grid.generation());
         Ok(())
     }
@@ -147,6 +176,9 @@ impl<const M: usize, const F: usize> Movers<M, F> {
             .map_err(|_| MotionError::TooManyMovers)?;
         if let Some(s) = self.states.get_mut(i) {
             *s = MoverState::STILL;
+        }
+        if let Some(s) = self.shapes.get(i) {
+            self.fast.set_shape(i, s);
         }
         Ok(())
     }
@@ -183,6 +215,7 @@ impl<const M: usize, const F: usize> Movers<M, F> {
         for (slot, s) in self.states.iter_mut().zip(states) {
             *slot = *s;
         }
+        self.fast.predict(states);
         self.t_ref = t;
         self.growth = 0.0;
         self.guard_before = 0;
@@ -253,11 +286,14 @@ impl<const M: usize, const F: usize> Movers<M, F> {
         }
     }
 
-    /// Bit `i` set when obstacle `i`'s swept box over relative times `tau` meets the box of
-    /// `lo..hi` (world, before the obstacle's shift).
-    fn near(&self, lo: &Vec3, hi: &Vec3, tau: [f64; 2], guard: Guard) -> u32 {
+    /// Bit `i` set when obstacle `i` (one of `only`)'s swept box over relative times `tau`
+    /// meets the box of `lo..hi` (world, before the obstacle's shift).
+    fn near(&self, only: u32, lo: &Vec3, hi: &Vec3, tau: [f64; 2], guard: Guard) -> u32 {
         let mut bits = 0u32;
         for (i, (s, st)) in self.shapes.iter().zip(self.states.iter()).enumerate() {
+            if only >> (i & 31) & 1 == 0 {
+                continue;
+            }
             let w = crate::geometry::vec3(st.velocity);
             let shift = crate::geometry::vec3(st.shift);
             let (w0, w1) = (w * tau[0], w * tau[1]);
@@ -280,7 +316,7 @@ impl<const M: usize, const F: usize> Movers<M, F> {
         let (a, u) = (&unit.a, &unit.u);
         let b = a + u;
         let (lo, hi) = (a.inf(&b), a.sup(&b));
-        let bits = near & self.near(&lo, &hi, [unit.tau0, unit.tau_end], unit.guard);
+        let bits = self.near(near, &lo, &hi, [unit.tau0, unit.tau_end], unit.guard);
         for (i, (s, st)) in self.shapes.iter().zip(self.states.iter()).enumerate() {
             if bits >> (i & 31) & 1 == 0 {
                 continue;
@@ -347,94 +383,5 @@ impl Guard {
 impl<const M: usize, const F: usize> Default for Movers<M, F> {
     fn default() -> Self {
         Self::new()
-    }
-}
-
-impl<const M: usize, const F: usize> Dynamic for Movers<M, F> {
-    fn timing(&self) -> &Timing {
-        &self.timing
-    }
-
-    fn is_active(&self) -> bool {
-        !self.shapes.is_empty()
-    }
-
-    fn safe_moves<const P: usize, const L: usize, const W: usize>(
-        &self,
-        grid: &Grid<P, L, W>,
-        at: u32,
-        k: u32,
-        mask: u64,
-    ) -> u64 {
-        if self.shapes.is_empty() || mask == 0 {
-            return mask;
-        }
-        if !self.bound_to(grid) {
-            return 0;
-        }
-        let a = grid.world(at);
-        let t = &self.timing;
-        let tau0 = t.at(k) - self.t_ref;
-        let guard = self.guard_at(k, tau0);
-        let tau_max = t.at(k.saturating_add(t.longest())) - self.t_ref;
-        let near = self.near(
-            &(a + self.reach.min),
-            &(a + self.reach.max),
-            [tau0, tau_max],
-            guard,
-        );
-        if near == 0 {
-            return mask;
-        }
-        let mut safe = mask;
-        let mut bits = mask;
-        while bits != 0 {
-            let o = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            let u = grid.world(grid.target(at, o)) - a;
-            let dur = law::duration(grid.offsets().exact(o), t.speed());
-            let tau_end = t.at(k.saturating_add(t.buckets(o))) - self.t_ref;
-            let unit = Unit {
-                a,
-                u,
-                tau0,
-                dur,
-                tau_end,
-                guard,
-            };
-            if self.unit_hits(near, &unit) {
-                safe &= !(1u64 << o);
-            }
-        }
-        safe
-    }
-
-    fn hold_is_safe<const P: usize, const L: usize, const W: usize>(
-        &self,
-        grid: &Grid<P, L, W>,
-        at: u32,
-        k0: u32,
-        k1: u32,
-    ) -> bool {
-        if self.shapes.is_empty() || k1 <= k0 {
-            return true;
-        }
-        if !self.bound_to(grid) {
-            return false;
-        }
-        let a = grid.world(at);
-        let tau0 = self.timing.at(k0) - self.t_ref;
-        let tau1 = self.timing.at(k1) - self.t_ref;
-        let guard = self.guard_at(k0, tau0);
-        let near = self.near(&a, &a, [tau0, tau1], guard);
-        let unit = Unit {
-            a,
-            u: Vec3::zeros(),
-            tau0,
-            dur: 0.0,
-            tau_end: tau1,
-            guard,
-        };
-        !self.unit_hits(near, &unit)
     }
 }
