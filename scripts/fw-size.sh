@@ -19,7 +19,7 @@ for t in "${targets[@]}"; do
         # Berkeley format: text (incl. .rodata and vector table), data, bss.
         read -r text data bss _ < <("$size" -B "$(fw_elf "$bin")" | awk 'NR == 2 { print $1, $2, $3 }')
         flash=$((text + data))
-        # The replan image runs on the M4F board only (4 MiB of flash) and has 8 KiB more
+        # The replan image (M4F board: 4 MiB of flash; M3: 256 KiB) has 8 KiB more
         # (firmware-example/src/qemu/mod.rs, REPLAN_FLASH_BUDGET; stated in the README).
         flash_budget=$((128 * 1024))
         [[ $bin == replan ]] && flash_budget=$((136 * 1024))

@@ -14,7 +14,8 @@
 //! against the inflated obstacle exactly, by clipping the parameter rectangle with the face
 //! planes (`sweep`). A hold at `p` over `[t0, t1]` is the segment `p − w·[t0, t1]`. The unit
 //! test `conservative_against_dense_sampling` (in `movers_tests.rs`) checks it against
-//! dense sampling of the true motion.
+//! dense sampling of the true motion. `f32` certificates with a proven error bound answer
+//! most units first, without changing a verdict (`fast`).
 //!
 //! [`Track`] is an obstacle's true motion, velocity changes included (what the simulator and
 //! a scripted ground station move it by); the planner learns of a change only through the

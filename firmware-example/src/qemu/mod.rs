@@ -33,10 +33,10 @@ pub const STACK_BUDGET: usize = 8 * 1024;
 pub const STACK_HEADROOM_PERCENT: usize = 25;
 /// Flash allowed (issue 4).
 pub const FLASH_BUDGET: usize = 128 * 1024;
-/// Flash allowed in the replan image (issue 18), which runs on the M4F board only (4 MiB of
-/// flash): 8 KiB over [`FLASH_BUDGET`], an exception stated in the README. With issue 17's
-/// grid build merged it is ~134 KB; back under 128 KiB needs the timed and static colonies to
-/// share their walk (the image carries both).
+/// Flash allowed in the replan image (issue 18; the M4F board has 4 MiB of flash, the M3's
+/// 256 KiB): 8 KiB over [`FLASH_BUDGET`], an exception stated in the README. With issue 17's
+/// grid build and the moving test's `f32` certificates it is 138,828 B on the M4F; back under
+/// 128 KiB needs the timed and static colonies to share their walk (the image carries both).
 pub const REPLAN_FLASH_BUDGET: usize = FLASH_BUDGET + 8 * 1024;
 
 /// Why an image failed.

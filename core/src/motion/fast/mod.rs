@@ -1,27 +1,37 @@
 //! `f32` certificates for the moving-obstacle test of [`super::Movers`]: on a Cortex-M4F the
-//! exact test runs in software `f64` (tens of instructions per operation), so most
-//! candidates are answered here in single precision, and only those too close to call go on
-//! to the exact test. A certificate only ever says *clear* (that the exact test would find
-//! this obstacle clear of this unit), so every verdict of [`super::Movers`] stays the exact
-//! test's, bit for bit.
+//! exact test runs in software `f64` (tens of instructions per operation), so most units
+//! are answered here in single precision, and only those too close to call go on to the
+//! exact test. A certificate says *clear* or *hit* only when the exact test would say the
+//! same of this obstacle and this unit, so every verdict of [`super::Movers`] stays the
+//! exact test's, bit for bit.
 //!
-//! # Why a *clear* certificate agrees with the exact test
+//! # Why a certificate agrees with the exact test
 //!
 //! Read every `f64` number the exact test uses (face normals `n` and offsets `d`, the
 //! update's shift `s` and velocity `w`, the grid's origin and scaled axes, the bucket
-//! quantum, the update time) as an exact real. The exact test of a unit from `a` to `a + u`
-//! over relative times `[τ0, τ1]` against one obstacle finds it clear when
+//! quantum, the move durations, the update time) as an exact real. The exact test
+//! (`Movers::unit_hits`) of a unit from `a` to `a + u` over relative times `[τ0, τ1]`
+//! against one obstacle, guard `m(τ)`, finds it
 //!
-//! - the decision's box (`a` plus the box of every window move) misses the obstacle's box
-//!   swept over `[τ0, τmax]` and grown by the guard `m(τmax)` (`Movers::near`), or
-//! - one face has, over the whole parameter rectangle `[0, 1] × [τ0, τ1]`, the value
-//!   `v = min(n·u, 0) + min(β·τ0, β·τ1) + n·(a − s) − d − m(τ1) > 0`, `β = −n·w`
-//!   (`sweep::rect_hits`'s early exit: the whole rectangle outside one face).
+//! - *clear* when the decision's box (`a` plus the box of every window move) misses the
+//!   obstacle's box swept over `[τ0, τmax]` and grown by `m(τmax)` (`Movers::near`);
+//! - *clear* when one face has, over the whole parameter rectangle `[0, 1] × [τ0, τ1]`, the
+//!   value `v = min(n·u, 0) + min(β·τ0, β·τ1) + n·(a − s) − d − m(τ1) > 0`, `β = −n·w`
+//!   (`sweep::rect_hits`'s early exit: the whole rectangle outside one face), or when every
+//!   one of the four time slices (progress `[s_k, s_k+1]` of the quintic law, times
+//!   `[τ0 + kT/4, …]`, guard at the slice's end) has such a face;
+//! - *hit* when the end at rest, `a + u` at `τ1` (the corner `(1, τ1)` of the whole rectangle
+//!   and of the last slice), has every face value below 0 and lies inside the obstacle's
+//!   box at `τ1` grown by `m(τ1)`: the box pre-test passes, no face can exit early (its
+//!   smallest value is at most the corner's), and the clip keeps that corner (a vertex
+//!   inside a half-plane is kept unchanged), so both rectangles are found touching. (The
+//!   box test matters: a solid grown face by face reaches past its box grown by `m`.)
 //!
 //! Each computed value of either test is a sum of a few products of the inputs, each term
 //! at most `S` in magnitude: `S = W + U + D + B + |s|₁ + (|w|₁ + g)·T`, with `W` bounding
-//! every world coordinate term of the grid (`|world(0)|₁ + Σ dims_i·|axis_i|₁`), `U` the
-//! window's longest displacement (`|axis_0|₁ + J·|axis_1|₁ + K·|axis_2|₁`), `D` and `B` the
+//! every world coordinate term of the grid (`|world(0)|₁ + Σ dims_i·|axis_i|₁`; the general
+//! frame's origin is a grid point, so its terms are bounded too), `U` the window's longest
+//! displacement (the box of the window's moves, `l1(min) + l1(max)`), `D` and `B` the
 //! largest face offset and box coordinate, `g` the guard's growth and `T` the sum of the
 //! magnitudes of the times involved (relative and absolute). The `f64` test computes with
 //! at most a few dozen roundings of `2^-53` relative error on terms bounded by `S`: within
@@ -29,11 +39,13 @@
 //! (relative `2^-24`) and makes at most about 25 roundings on any term: within `64·2^-24·S`
 //! (more than twice the sum). So an `f32` value above `E = 2^-17·S` (`128·2^-24·S`, again
 //! more than the sum of both errors, with room for the rounding of `E` itself) means the
-//! real value is above `2^-45·S`, so the `f64` value is above 0: the exact test answers the
-//! same *clear*. A value that is not finite compares false: no certificate.
+//! real value is above `2^-45·S`, so the `f64` value is above 0 (and one below `−E` that
+//! it is below 0): the exact test answers the same. A value that is not finite compares
+//! false: no certificate.
 //!
-//! `movers_tests.rs` (`the_f32_filter_never_changes_a_verdict`) compares the filtered test
-//! with the exact one on random units, faces through grid points among them.
+//! `fast_tests.rs` (`the_f32_filter_never_changes_a_verdict`, a property test) compares the
+//! filtered test with the exact one on random units, faces through grid points among them;
+//! `the_f32_filter_settles_most_units_and_defers_the_close_ones` counts what each decides.
 
 mod unit;
 

@@ -6,7 +6,9 @@
 //! Per decision it first compares one box (the decision's point and window, over the time of
 //! its longest move) with each obstacle's swept box; only an obstacle that box meets is
 //! tested per candidate, by its own box first and then exactly (`sweep`), slice by slice of
-//! the quintic law.
+//! the quintic law. Before each of these steps the `f32` certificates of `motion::fast`
+//! answer what they can (on the target's single-precision FPU); every verdict stays the
+//! exact test's (`dynamic.rs`).
 
 mod dynamic;
 
