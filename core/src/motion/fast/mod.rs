@@ -341,15 +341,20 @@ impl<const M: usize, const F: usize> Fast<M, F> {
         }
     }
 
+    /// Obstacle `i`'s box corners at its place of `t = 0`, shift and velocity.
+    fn motion(&self, i: usize) -> Option<[&[f32; 3]; 4]> {
+        Some([
+            self.lo.get(i)?,
+            self.hi.get(i)?,
+            self.shift.get(i)?,
+            self.w.get(i)?,
+        ])
+    }
+
     /// Whether obstacle `i`'s box swept over `[τ0, τ1]` and grown by the guard certainly
     /// misses the box of `d`'s point (plus the window's moves when `moves`).
     pub(super) fn box_clear(&self, i: usize, d: &At32, moves: bool) -> bool {
-        let (Some(lo), Some(hi), Some(s), Some(w)) = (
-            self.lo.get(i),
-            self.hi.get(i),
-            self.shift.get(i),
-            self.w.get(i),
-        ) else {
+        let Some([lo, hi, s, w]) = self.motion(i) else {
             return false;
         };
         let e = self.error(i, d);

@@ -99,12 +99,7 @@ impl<const M: usize, const F: usize> Fast<M, F> {
     /// Whether the end of the move of window step `step` from `d`'s point lies inside
     /// obstacle `i`'s box at relative time `tau` grown by `m`, by more than `E`.
     fn end_in_box(&self, i: usize, d: &At32, step: (i32, i32), tau: f32, m: f32) -> bool {
-        let (Some(lo), Some(hi), Some(s), Some(w)) = (
-            self.lo.get(i),
-            self.hi.get(i),
-            self.shift.get(i),
-            self.w.get(i),
-        ) else {
+        let Some([lo, hi, s, w]) = self.motion(i) else {
             return false;
         };
         let e = self.error(i, d);
