@@ -147,6 +147,11 @@ fn movers(case: &Case) -> (Movers<3, 28>, Xoshiro128PlusPlus) {
         })
         .collect();
     m.predict(t_ref, &states).unwrap();
+    // Bound again after the update (it keeps the predictions, the f32 image's too) or not.
+    if rng.next_u32().is_multiple_of(4) {
+        let speed = m.timing().speed();
+        m.bind(g, speed).unwrap();
+    }
     if rng.next_u32().is_multiple_of(2) {
         let before = m.timing().bucket_at_or_after(t_ref) + rng.next_u32() % 40;
         m.guard(

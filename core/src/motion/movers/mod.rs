@@ -152,6 +152,11 @@ impl<const M: usize, const F: usize> Movers<M, F> {
         let (axes, reach) = (self.axes, self.reach);
         self.fast
             .bind(&origin, &axes, &reach, frame.dims(), &self.shapes);
+        // The predictions are kept: the f32 image's too.
+        let n = self.shapes.len();
+        if let Some(states) = self.states.get(..n) {
+            self.fast.predict(states);
+        }
         for o in 0..grid.offsets().count() {
             self.fast
                 .set_duration(o, self.timing.duration(grid.offsets(), o));
