@@ -439,21 +439,73 @@ pub const SMOOTH_SCREEN_ROUNDS: u8 = 4;
 /// The grid optimum and the best paths of up to [`SMOOTH_CORRIDORS`] distinct corridors of
 /// the grid, shortest first (the first is the optimum's): [`spacearm_core::optimum::Corridors`].
 fn dp_corridors(p: &Prepared) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {
-    // Both scratches (about 0.6 MB each) pass through the stack in a debug build: there on a
-    // thread of its own with room for them, whatever the caller's stack (a test's is 2 MB).
-    // A release build boxes them in place; a thread there would cost more than both sweeps
-    // (its start waits for a core on a loaded machine: 15-36 ms measured against ~1 ms).
+    on_big_stack(|| corridors_on_this_thread(p))
+}
+
+/// Runs `f`, which holds two DP scratches (about 0.6 MB each). They pass through the stack
+/// in a debug build: there on a thread of its own with room for them, whatever the caller's
+/// stack (a test's is 2 MB). A release build boxes them in place; a thread there would cost
+/// more than both sweeps (its start waits for a core on a loaded machine: 15-36 ms measured
+/// against ~1 ms).
+fn on_big_stack<R: Send>(f: impl FnOnce() -> Result<R, CliError> + Send) -> Result<R, CliError> {
     if !cfg!(debug_assertions) {
-        return corridors_on_this_thread(p);
+        return f();
     }
     std::thread::scope(|s| {
         std::thread::Builder::new()
             .stack_size(32 << 20)
-            .spawn_scoped(s, || corridors_on_this_thread(p))
+            .spawn_scoped(s, f)
             .map_err(|e| CliError::internal(format!("cannot start the corridor search: {e}")))?
             .join()
             .map_err(|_| CliError::internal("the corridor search failed"))?
     })
+}
+
+/// The grid optimum, then the distinct best paths through every live point whose best path
+/// is at most `factor` × the optimum long, shortest first (ties: lowest point index), at most
+/// `cap` in all.
+pub(crate) fn dp_through_paths(
+    p: &Prepared,
+    factor: f64,
+    cap: usize,
+) -> Result<Vec<Vec<u8>>, CliError> {
+    on_big_stack(|| through_on_this_thread(p, factor, cap))
+}
+
+fn through_on_this_thread(
+    p: &Prepared,
+    factor: f64,
+    cap: usize,
+) -> Result<Vec<Vec<u8>>, CliError> {
+    use spacearm_core::optimum::Corridors;
+    let mut dp = Box::new(HostOptimum::new());
+    let mut fw = Box::new(Corridors::new());
+    let refused = |e: spacearm_core::optimum::OptimumError| {
+        CliError::input(format!("{}: {e}", p.file.path.display()))
+    };
+    let swept = fw.sweep(&mut dp, &p.grid).map_err(refused)?;
+    const M: usize = spacearm_core::reference::HOST_MOVES;
+    // The best path through the start: the DP's optimum, by its own choices.
+    let optimum = swept.path_through::<M>(p.grid.start()).map_err(refused)?;
+    let bound = factor * swept.optimum();
+    let mut via: Vec<(f64, u32)> = (0..p.stats.points)
+        .filter_map(|g| swept.through(g).map(|l| (l, g)))
+        .filter(|&(l, _)| l <= bound)
+        .collect();
+    via.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut out: Vec<Vec<u8>> = vec![optimum.to_vec()];
+    for (_, g) in via {
+        if out.len() >= cap {
+            break;
+        }
+        if let Ok(m) = swept.path_through::<M>(g) {
+            let m = m.to_vec();
+            if !out.contains(&m) {
+                out.push(m);
+            }
+        }
+    }
+    Ok(out)
 }
 
 fn corridors_on_this_thread(p: &Prepared) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {

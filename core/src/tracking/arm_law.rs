@@ -74,8 +74,8 @@ impl<T: RealField + Copy> ArmLawConfig<T> {
         Self {
             margin: c(0.002),
             influence: c(0.05),
-            time_constant: c(0.25),
-            rate_weight: c(1e-5),
+            time_constant: c(0.5),
+            rate_weight: c(1e-4),
             attitude_gain: c(1.0),
         }
     }

@@ -12,11 +12,13 @@
 use super::HostArmCosts;
 use crate::planner::Prepared;
 
-/// The additive DP's path (moves from the start), or `None` when the goal is unreachable.
+/// The additive DP's path (moves from the start) with the arm terms (point cost and
+/// weighted rotation) scaled by `arm_scale`, or `None` when the goal is unreachable.
 pub fn additive_optimum(
     p: &Prepared,
     costs: &HostArmCosts,
     weight_per_rad: f64,
+    arm_scale: f64,
 ) -> Option<Vec<u8>> {
     let grid = &p.grid;
     let frame = grid.frame()?;
@@ -39,10 +41,8 @@ pub fn additive_optimum(
                 let t = grid.target(g, o);
                 let th = costs.move_rotation(grid, g, o as u8);
                 let rot = th.iter().map(|v| f64::from(*v).powi(2)).sum::<f64>().sqrt();
-                let c = here
-                    + grid.offsets().exact(o)
-                    + costs.point_cost(grid, t)
-                    + weight_per_rad * rot;
+                let arm = costs.point_cost(grid, t) + weight_per_rad * rot;
+                let c = here + grid.offsets().exact(o) + arm_scale * arm;
                 if let Some(b) = best.get_mut(t as usize) {
                     if c < *b {
                         *b = c;

@@ -33,7 +33,7 @@ pub fn compare(
 ) -> Result<Vec<Compared>, CliError> {
     let scale = ctx.placement.scale();
     let weight = ctx.weights.attitude_per_deg * 180.0 / std::f64::consts::PI;
-    let dp = additive::additive_optimum(p, &ap.table, weight)
+    let dp = additive::additive_optimum(p, &ap.table, weight, 1.0)
         .ok_or_else(|| CliError::internal("additive DP: goal unreachable"))?;
     let mut opt = Box::new(spacearm_core::reference::HostOptimum::new());
     let shortest: HostPath = opt

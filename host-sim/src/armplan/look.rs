@@ -48,6 +48,13 @@ impl ArmContext<'_> {
     /// The look-ahead's predicted final drift (rad) of a path, `None` when no start posture
     /// follows it clear.
     pub fn look_ahead(&self, world: &[[f64; 3]]) -> Option<f64> {
+        self.look_and_track(world, false).map(|(d, _)| d)
+    }
+
+    /// The look-ahead's predicted final drift (rad) and, when `track`, the final drift of
+    /// the tracker itself at the tracking period from the start posture the look-ahead chose
+    /// (what `track` will run; `None` when that run does not reach the goal clear).
+    pub fn look_and_track(&self, world: &[[f64; 3]], track: bool) -> Option<(f64, Option<f64>)> {
         let (waypoints, q) = self.start_of(world)?;
         let base = BasePose::identity();
         let choice = choose_start(
@@ -62,7 +69,24 @@ impl ArmContext<'_> {
             &StartConfig::reference(),
         )
         .ok()?;
-        choice.feasible.then_some(choice.predicted_drift)
+        if !choice.feasible {
+            return None;
+        }
+        let tracked = track.then(|| {
+            spacearm_core::tracking::look_ahead(
+                self.model,
+                &self.config,
+                &self.law,
+                &self.scene,
+                &base,
+                &choice.q,
+                &waypoints,
+                self.hold,
+            )
+            .ok()
+            .map(|(drift, _)| drift)
+        });
+        Some((choice.predicted_drift, tracked.flatten()))
     }
 }
 
@@ -73,6 +97,14 @@ impl ArmContext<'_> {
 
     pub(super) fn world_look_ahead(&self, p: &Prepared, moves: &[u8]) -> Option<f64> {
         self.look_ahead(&world_of(p, moves)?)
+    }
+
+    pub(super) fn world_look_and_track(
+        &self,
+        p: &Prepared,
+        moves: &[u8],
+    ) -> Option<(f64, Option<f64>)> {
+        self.look_and_track(&world_of(p, moves)?, true)
     }
 }
 

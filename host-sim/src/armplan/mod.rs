@@ -36,8 +36,14 @@ use crate::planner::{Outcome, Prepared, Request, outcome_of, run as run_length};
 
 use crate::scene_file::Workspace;
 use crate::tracking::{home_pose, place_obstacles};
-/// Most candidates the quick screen looks at.
-pub const SCREENED: usize = 48;
+/// Most distinct best-paths-through-a-point (within the length bound) taken as candidates.
+pub const ARM_CORRIDORS: usize = 256;
+
+/// Scales of the arm terms of the additive DP's candidates (1: the additive objective).
+pub const ADDITIVE_LADDER: [f64; 6] = [1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
+
+/// Most candidates the quick screen looks at (48 on the paper scene: 1.047°, 96: 0.994°).
+pub const SCREENED: usize = 96;
 
 use colony::arm_colony;
 pub use compare::{Compared, compare};
@@ -55,7 +61,7 @@ pub struct ArmWeights {
     pub band_m: f64,
     /// Candidate paths checked by the tracker's look-ahead.
     pub candidates: usize,
-    /// Longest accepted path, as a multiple of the length objective's path.
+    /// Longest accepted path, as a multiple of the shortest path (the grid optimum).
     pub length_bound: f64,
     /// Colony runs of the portfolio (seeds `seed`, `seed + 1`, ...).
     pub runs: usize,
@@ -180,8 +186,13 @@ pub struct Candidate {
     pub map_rotation_deg: f64,
     /// The look-ahead's predicted final drift (deg), when checked and feasible.
     pub look_ahead_deg: Option<f64>,
+    /// The final drift (deg) of the tracker at the tracking period from the look-ahead's
+    /// start posture, when checked and clear.
+    pub tracked_deg: Option<f64>,
     /// Whether this is the length objective's own path.
     pub is_length_plan: bool,
+    /// Whether this is the shortest path (the grid optimum).
+    pub is_shortest: bool,
 }
 
 /// What the arm planner chose.
@@ -191,8 +202,11 @@ pub struct ArmPlan {
     pub outcome: Outcome,
     /// The chosen candidate.
     pub chosen: Candidate,
-    /// The length objective's path (the reference of the length bound).
+    /// The length objective's path.
     pub length_plan: Outcome,
+    /// The shortest path's length (the grid optimum, scene units): the length bound's
+    /// reference.
+    pub shortest_length: f64,
     /// Candidates met / checked by the look-ahead.
     pub candidates: (usize, usize),
     /// The table's build figures.
@@ -205,12 +219,21 @@ pub struct ArmPlan {
     pub table: Box<HostArmCosts>,
 }
 
-/// Plans `req` on `p` under the arm objective (module docs). The optimum is the length
-/// objective's (the DP's objective is additive; see docs/armplan.md for its arm variant).
+/// Plans `req` on `p` under the arm objective (module docs). The length bound is taken
+/// against the shortest path, the exact grid optimum.
 pub fn plan_arm(p: &Prepared, req: &Request, ctx: &ArmContext<'_>) -> Result<ArmPlan, CliError> {
     let length_plan = run_length(p, req)?;
     let mut table = build_table(ctx, p)?;
-    let bound = ctx.weights.length_bound * length_plan.length;
+    // The best paths through every live point within the length bound of the grid optimum
+    // (the first is the optimum itself): the bound's reference, and short candidates.
+    let corridors =
+        crate::planner::dp_through_paths(p, ctx.weights.length_bound, ARM_CORRIDORS)?;
+    let shortest = corridors
+        .first()
+        .ok_or_else(|| CliError::internal("no grid optimum"))?
+        .clone();
+    let shortest_length = spacearm_core::path::exact_length(&p.grid, &shortest);
+    let bound = ctx.weights.length_bound * shortest_length;
     table
         .costs
         .set_length_cap(bound)
@@ -232,26 +255,34 @@ pub fn plan_arm(p: &Prepared, req: &Request, ctx: &ArmContext<'_>) -> Result<Arm
         if r == 0 {
             (history, best_iteration) = (h, b);
         }
-        for c in m {
-            if !met.contains(&c) {
-                met.push(c);
-            }
-        }
+        push_distinct(&mut met, m);
     }
+    let weight = ctx.weights.attitude_per_deg * 180.0 / std::f64::consts::PI;
+    // The additive DP on the arm score, its arm terms scaled down step by step (shorter
+    // paths, fewer arm terms): one candidate per rung.
+    let ladder = ADDITIVE_LADDER
+        .iter()
+        .filter_map(|&k| additive::additive_optimum(p, &table.costs, weight, k));
+    push_distinct(&mut met, ladder.chain(corridors.into_iter().skip(1)));
     let length_moves = moves_of(p, &length_plan.points);
-    met.retain(|m| *m != length_moves);
-    met.insert(0, length_moves);
+    push_distinct(&mut met, [length_moves.clone()]);
+    met.retain(|m| *m != shortest);
+    met.insert(0, shortest);
     let mut cands: Vec<Candidate> = met
         .iter()
         .enumerate()
-        .map(|(i, m)| candidate(p, &table.costs, m, i == 0))
+        .map(|(i, m)| {
+            let mut c = candidate(p, &table.costs, m, *m == length_moves);
+            c.is_shortest = i == 0;
+            c
+        })
         .collect();
-    // The length plan first (always checked), then by score.
+    // The grid optimum first (always checked), then by score.
     cands[1..].sort_by(|a, b| (a.length + a.extra).total_cmp(&(b.length + b.extra)));
     // Screen every candidate within the bound (at most SCREENED, best scores first), then
     // the full start-posture look-ahead on the best screened few.
     let within: Vec<usize> = (0..cands.len())
-        .filter(|&i| cands[i].is_length_plan || cands[i].length <= bound)
+        .filter(|&i| cands[i].is_shortest || cands[i].length <= bound)
         .take(SCREENED)
         .collect();
     let screens: Vec<Option<f64>> = within
@@ -273,20 +304,18 @@ pub fn plan_arm(p: &Prepared, req: &Request, ctx: &ArmContext<'_>) -> Result<Arm
         picked.push(0);
     }
     let checked = within.len();
-    let looks: Vec<Option<f64>> = picked
+    let looks: Vec<Option<(f64, Option<f64>)>> = picked
         .par_iter()
-        .map(|&i| {
-            ctx.world_look_ahead(p, &cands[i].moves)
-                .map(f64::to_degrees)
-        })
+        .map(|&i| ctx.world_look_and_track(p, &cands[i].moves))
         .collect();
     for (&i, l) in picked.iter().zip(looks) {
-        cands[i].look_ahead_deg = l;
+        cands[i].look_ahead_deg = l.map(|l| l.0.to_degrees());
+        cands[i].tracked_deg = l.and_then(|l| l.1).map(f64::to_degrees);
     }
     let chosen = cands
         .iter()
-        .filter(|c| c.look_ahead_deg.is_some())
-        .min_by(|a, b| a.look_ahead_deg.total_cmp_opt(&b.look_ahead_deg))
+        .filter(|c| c.tracked_deg.is_some())
+        .min_by(|a, b| a.tracked_deg.total_cmp_opt(&b.tracked_deg))
         .or(cands.first())
         .cloned()
         .ok_or_else(|| CliError::internal("no candidate path"))?;
@@ -298,12 +327,22 @@ pub fn plan_arm(p: &Prepared, req: &Request, ctx: &ArmContext<'_>) -> Result<Arm
         outcome,
         chosen,
         length_plan,
+        shortest_length,
         candidates: (cands.len(), checked),
         unreachable: table.unreachable,
         penalised: table.penalised,
         table_ms: table.build_ms,
         table: table.costs,
     })
+}
+
+/// Appends the paths of `more` not yet in `met`.
+fn push_distinct(met: &mut Vec<Vec<u8>>, more: impl IntoIterator<Item = Vec<u8>>) {
+    for c in more {
+        if !met.contains(&c) {
+            met.push(c);
+        }
+    }
 }
 
 trait OptCmp {
@@ -326,7 +365,9 @@ fn candidate(p: &Prepared, costs: &HostArmCosts, moves: &[u8], is_length_plan: b
         extra: costs.extra(&p.grid, moves),
         map_rotation_deg: f64::from(spacearm_core::colony::rotation_angle(&q)).to_degrees(),
         look_ahead_deg: None,
+        tracked_deg: None,
         is_length_plan,
+        is_shortest: false,
     }
 }
 
@@ -348,10 +389,14 @@ pub fn planner_json(ap: &ArmPlan, scale: f64) -> serde_json::Value {
         "objective": "arm",
         "length_plan_length_m": ap.length_plan.length * scale,
         "length_plan_hash": ap.length_plan.hash_hex(),
+        "shortest_length_m": ap.shortest_length * scale,
+        "length_ratio_to_shortest": ap.outcome.length / ap.shortest_length,
         "chosen_is_length_plan": ap.chosen.is_length_plan,
+        "chosen_is_shortest": ap.chosen.is_shortest,
         "map_rotation_deg": ap.chosen.map_rotation_deg,
         "score_extra": ap.chosen.extra,
         "look_ahead_drift_deg": ap.chosen.look_ahead_deg,
+        "tracked_drift_deg": ap.chosen.tracked_deg,
         "candidates_met": ap.candidates.0,
         "candidates_checked": ap.candidates.1,
         "unreachable_points": ap.unreachable,
