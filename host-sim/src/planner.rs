@@ -472,11 +472,7 @@ pub(crate) fn dp_through_paths(
     on_big_stack(|| through_on_this_thread(p, factor, cap))
 }
 
-fn through_on_this_thread(
-    p: &Prepared,
-    factor: f64,
-    cap: usize,
-) -> Result<Vec<Vec<u8>>, CliError> {
+fn through_on_this_thread(p: &Prepared, factor: f64, cap: usize) -> Result<Vec<Vec<u8>>, CliError> {
     use spacearm_core::optimum::Corridors;
     let mut dp = Box::new(HostOptimum::new());
     let mut fw = Box::new(Corridors::new());

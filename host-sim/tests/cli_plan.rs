@@ -105,13 +105,30 @@ fn plan_defaults_to_the_arm_objective_on_a_placed_scene_and_says_it_predicts() {
         (norm - drift).abs() < 1e-6 * (1.0 + drift),
         "{axis:?} vs {drift}"
     );
-    // Within the length bound of the length objective's own path.
+    // Within the length bound of the shortest path (the grid optimum, which the comparison
+    // reports on its own: the DP there is solved again, apart from the planner's).
     let bound = v["arm_weights"]["length_bound"].as_f64().unwrap();
     let length_m = v["length"].as_f64().unwrap() * 0.05;
-    let plan_m = v["arm_planner"]["length_plan_length_m"].as_f64().unwrap();
-    assert!(length_m <= bound * plan_m + 1e-12, "{length_m} vs {plan_m}");
+    let shortest_m = v["arm_planner"]["shortest_length_m"].as_f64().unwrap();
+    assert!(
+        length_m <= bound * shortest_m + 1e-12,
+        "{length_m} vs {shortest_m}"
+    );
     let rows = v["arm_comparison"].as_array().unwrap();
     assert_eq!(rows.len(), 4);
+    let optimum = rows
+        .iter()
+        .find(|r| r["planner"] == "shortest (grid optimum)")
+        .and_then(|r| r["length_m"].as_f64())
+        .unwrap();
+    assert!(
+        (optimum - shortest_m).abs() < 1e-9,
+        "{optimum} vs {shortest_m}"
+    );
+    let ratio = v["arm_planner"]["length_ratio_to_shortest"]
+        .as_f64()
+        .unwrap();
+    assert!((ratio - length_m / shortest_m).abs() < 1e-9, "{ratio}");
     assert!(rows.iter().any(|r| r["planner"] == "additive DP"));
     // --smooth is a length-objective option.
     let out = run(&["plan", paper().to_str().unwrap(), "--smooth"]);

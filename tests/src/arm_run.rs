@@ -77,6 +77,11 @@ pub struct RunCheck {
     pub integrated_drift_deg: f64,
     /// Largest system CoM displacement from the first row (m).
     pub com_drift: f64,
+    /// Length of the polyline through the rows' reference points (m): the path followed,
+    /// from below (a corner between two samples is cut by at most one sample's step).
+    pub reference_length: f64,
+    /// Angle between the first and the last row's base attitude (deg).
+    pub csv_drift_deg: f64,
 }
 
 /// Recomputes a tracking run: every row's link capsules and base box from its joint angles
@@ -108,6 +113,8 @@ pub fn check_run(
         max_position_step_error: 0.0,
         integrated_drift_deg: 0.0,
         com_drift: 0.0,
+        reference_length: 0.0,
+        csv_drift_deg: 0.0,
     };
     let first = rows.first().expect("rows");
     let com0 = arm.system_com(&arm.frames(&first.base, &first.quat, &first.q));
@@ -137,6 +144,8 @@ pub fn check_run(
             }
         }
         if let Some(next) = rows.get(k + 1) {
+            out.reference_length += (next.reference - row.reference).norm();
+            out.csv_drift_deg = next.quat.angle_to(&first.quat).to_degrees();
             let (r1, q1) =
                 arm.integrate_period(&row.q, &row.qdot, row.base, row.quat, dt, substeps);
             out.max_attitude_step_error = out.max_attitude_step_error.max(q1.angle_to(&next.quat));
@@ -172,4 +181,30 @@ pub fn host_sim() -> &'static Path {
             .join("debug")
             .join(format!("host-sim{}", std::env::consts::EXE_SUFFIX))
     })
+}
+
+/// The shortest grid path of `raw` (scene units) by the independent checker's own plane
+/// sweep over its own graph ([`crate::Checker::graph`]); both readings of ambiguous moves
+/// must agree.
+pub fn independent_shortest(raw: &crate::RawScene) -> f64 {
+    let answer = crate::Checker::new(raw).expect("checker").graph().answer();
+    assert!(answer.is_certain(), "{answer:?}");
+    answer.strict.expect("goal reachable")
+}
+
+/// Issue 14's length target: the path followed (the CSV's reference polyline, and the
+/// tracker's `path_length_m`, which must agree to 1 mm) at most `bound` × the shortest path
+/// `shortest_m` (m). Returns the ratio.
+pub fn check_length_bound(check: &RunCheck, reported_m: f64, shortest_m: f64, bound: f64) -> f64 {
+    assert!(
+        (check.reference_length - reported_m).abs() <= 1e-3,
+        "reference polyline {} m vs reported {reported_m} m",
+        check.reference_length
+    );
+    let ratio = reported_m.max(check.reference_length) / shortest_m;
+    assert!(
+        ratio <= bound + 1e-9,
+        "path {reported_m} m is {ratio:.4} x the shortest {shortest_m} m (bound {bound})"
+    );
+    ratio
 }

@@ -84,6 +84,22 @@ impl RandomScene {
         }
     }
 
+    /// The scene's numbers for the independent checker ([`crate::Checker`]): the same grid
+    /// settings as [`RandomScene::toml`] writes, typed in again.
+    pub fn raw(&self) -> crate::RawScene {
+        crate::RawScene {
+            axis: crate::Axis::X,
+            min: [1.0, 0.0, 1.0],
+            max: [21.0, 20.0, 11.0],
+            spacing: [1.0, 1.0, 1.0],
+            window: [3, 3],
+            clearance: 0.3,
+            start: self.start,
+            goal: self.goal,
+            obstacles: self.obstacles.clone(),
+        }
+    }
+
     /// The scene file: the paper's grid, colony preset and workspace placement.
     pub fn toml(&self) -> String {
         let p = |v: &[f64; 3]| format!("[{}, {}, {}]", v[0], v[1], v[2]);

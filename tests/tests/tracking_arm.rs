@@ -8,7 +8,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use spacearm_tests::arm_ref::{ArmFile, SceneRef};
-use spacearm_tests::arm_run::{RunCheck, check_run, read_csv};
+use spacearm_tests::arm_run::{
+    RunCheck, check_length_bound, check_run, independent_shortest, read_csv,
+};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -114,6 +116,13 @@ fn paper_scene_default_objective_keeps_every_link_clear_checked_independently() 
     let norm = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!((norm - drift).abs() < 1e-9 * (1.0 + drift));
     assert!(f(&json, "max_base_attitude_drift_deg") >= drift);
+    // (d) Issue 14's targets on the paper scene: the drift, integrated independently, at
+    // most 1.0°; the path at most 1.10 × the shortest (the checker's own shortest path on
+    // the paper's numbers typed in again, at the scene's 0.05 m per unit).
+    assert!(c.integrated_drift_deg <= 1.0, "{}", c.integrated_drift_deg);
+    let shortest = independent_shortest(&spacearm_tests::paper_raw()) * 0.05;
+    let ratio = check_length_bound(&c, f(&json, "path_length_m"), shortest, 1.10);
+    println!("paper (arm): path {ratio:.4} x the shortest {shortest:.4} m");
 }
 
 #[test]

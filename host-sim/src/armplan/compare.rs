@@ -41,7 +41,7 @@ pub fn compare(
         .map_err(|e| CliError::input(format!("{}: {e}", p.file.path.display())))?;
     let shortest = moves_of(p, shortest.points());
     let rows = [
-        ("arm colony", ap.chosen.moves.clone()),
+        ("arm planner (chosen)", ap.chosen.moves.clone()),
         ("additive DP", dp),
         ("shortest (grid optimum)", shortest),
         ("length colony", moves_of(p, &ap.length_plan.points)),

@@ -8,12 +8,15 @@
 //! 2. **Attitude-aware colony**: the colony ranks and rewards every ant's whole path by
 //!    length + point costs + weight · the composed predicted base rotation
 //!    ([`spacearm_core::colony::Colony::step_arm`]).
-//! 3. **Check by the full tracker**: the best-scored distinct paths the run met (the best
-//!    after every iteration, the last iteration's ants) and the length objective's own path,
-//!    those no longer than [`ArmWeights::length_bound`] × that path, are each predicted by
-//!    the arm law's start-posture look-ahead (the law itself over the whole path at 0.1 s,
-//!    [`choose_start`]); the feasible one with the least predicted final drift is the plan.
-
+//! 3. **Check by the tracker**: the candidates are the best-scored distinct paths the runs
+//!    met (the best after every iteration, the last iteration's ants), the best paths through
+//!    every live point within the bound ([`crate::planner::dp_through_paths`]), the additive
+//!    DP at [`ADDITIVE_LADDER`]'s scales and the length objective's own path, those no longer
+//!    than [`ArmWeights::length_bound`] × the shortest path (the exact grid optimum, always
+//!    a candidate). The best-scored [`SCREENED`] are screened by the arm law at 0.1 s from
+//!    the nearest start; the best screened few get the start-posture look-ahead
+//!    ([`choose_start`]) and then the tracker itself at the tracking period from the start it
+//!    chose (what `track` runs): the least tracked final drift is the plan.
 pub mod additive;
 mod colony;
 pub mod compare;
@@ -226,8 +229,7 @@ pub fn plan_arm(p: &Prepared, req: &Request, ctx: &ArmContext<'_>) -> Result<Arm
     let mut table = build_table(ctx, p)?;
     // The best paths through every live point within the length bound of the grid optimum
     // (the first is the optimum itself): the bound's reference, and short candidates.
-    let corridors =
-        crate::planner::dp_through_paths(p, ctx.weights.length_bound, ARM_CORRIDORS)?;
+    let corridors = crate::planner::dp_through_paths(p, ctx.weights.length_bound, ARM_CORRIDORS)?;
     let shortest = corridors
         .first()
         .ok_or_else(|| CliError::internal("no grid optimum"))?

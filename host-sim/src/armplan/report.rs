@@ -58,7 +58,7 @@ pub struct WeightsJson {
     pub clearance_band: f64,
     /// Candidates given the full look-ahead.
     pub candidates: usize,
-    /// Length bound (× the length objective's path).
+    /// Length bound (× the shortest path, the grid optimum).
     pub length_bound: f64,
     /// Colony runs of the portfolio.
     pub runs: usize,

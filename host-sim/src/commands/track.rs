@@ -129,7 +129,7 @@ pub fn run(a: &TrackArgs) -> Result<Finished<TrackReport>, CliError> {
     // The arm objective tracks the arm planner's path, the length objective the shortest.
     let (plan, planner) = match objective {
         Objective::Arm => {
-            // The arm planner tracks many candidates no longer than 1.10 x the length plan:
+            // The arm planner tracks many candidates no longer than 1.10 x the shortest path:
             // its work is bounded by refusing what the length plan's own run would refuse.
             let shortest = crate::planner::run(&prepared, &req)?;
             let probe = TrackSetup {
