@@ -14,7 +14,7 @@
 //! Prints one table row per scene (length / arm drift, path length, clearances, time) and
 //! each set's geometric mean of arm drift over length drift. By default (CI, debug build)
 //! the first [`CI_PER_SET`] scenes of each set; the full sets of docs/armplan.md:
-//! `SPACEARM_SCENES_PER_SET=20 cargo test --release -p spacearm-tests --test tracking_scenes -- --nocapture`.
+//! `SPACEARM_SCENES_PER_SET=20 cargo test -p spacearm-tests --test tracking_scenes -- --nocapture`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
