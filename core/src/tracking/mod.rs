@@ -29,6 +29,8 @@
 //!   running the law over the whole path ahead.
 //! - [`settle`]: building blocks for a planner that knows the arm: the state the law
 //!   settles into at a point, and the disturbance map (base rotation per small move).
+//! - [`arm_table`]: the arm planner's entry of one grid point (configuration, reach, link
+//!   clearance, disturbance map → cost), the same on the host and the firmware.
 //! - [`config`], [`tracker`]: the loop's settings, and the closed loop, one control period per
 //!   call to [`Tracker::step`]. The host drives it segment by segment and records the
 //!   returned [`Sample`]s.
@@ -39,6 +41,7 @@
 
 pub mod arm_law;
 pub mod arm_rows;
+pub mod arm_table;
 pub mod clearance;
 pub mod config;
 pub mod dls;
@@ -61,6 +64,7 @@ use nalgebra::SMatrix;
 use crate::kinematics::{Body, DlsError, JOINTS, KinematicsError};
 
 pub use arm_law::{ArmLawConfig, ArmRates, Relaxed, arm_rates, rotation_vector};
+pub use arm_table::{ArmPoint, ArmPoints, PointClass, PointWeights, UNREACHABLE_COST};
 pub use clearance::{ArmScene, Nearest, Obstacle, Proximity};
 pub use dls::{PositionStep, position_dls};
 pub use initial::{InitialConfig, InitialSolution, solve_initial};
