@@ -5,7 +5,8 @@
 # Builds tools/panic-check in release for the bare-metal targets with `panic-never`, whose
 # panic handler is an undefined symbol: the link fails if any panic branch of the workload
 # (scene validation, grid build, both colonies in both kernels, the DP optimum, path
-# hashes, model validation, evaluate/J*, Cholesky, damped least squares, tracking; the
+# hashes, model validation, evaluate/J*, Cholesky, damped least squares, tracking, the arm
+# planner's table entry (tracking::arm_table); the
 # firmware's frame receiver, every message decoder and encoder, the control loop with the
 # real planner, the smoother) or of its dependencies (nalgebra, libm, heapless,
 # rand_xoshiro, fnv, cobs, crc, embedded-io) survives optimisation. The firmware's whole

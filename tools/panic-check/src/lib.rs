@@ -27,8 +27,8 @@ use spacearm_core::kinematics::{
 use spacearm_core::reference::{SmallColony, SmallFloatColony, SmallGrid, SmallOptimum, SmallPath};
 use spacearm_core::scene::{Scene, SceneParams};
 use spacearm_core::tracking::{
-    ArmLawConfig, ArmScene, InitialConfig, Obstacle, StartConfig, Tracker, TrackerConfig,
-    choose_start, disturbance_map, settle, solve_initial,
+    ArmLawConfig, ArmPoints, ArmScene, InitialConfig, Obstacle, Placement, PointWeights,
+    StartConfig, Tracker, TrackerConfig, choose_start, disturbance_map, settle, solve_initial,
 };
 
 /// Most obstacles the workload passes to the scene (the firmware's link limit is 6).
@@ -275,6 +275,35 @@ pub fn kinematics(input: &KinematicsInput) -> f64 {
     acc + Vector3::new(acc, 0.0, 0.0).norm()
 }
 
+/// The arm planner's table entry of one grid point (`tracking::arm_table`, as host-sim's
+/// table build and the firmware call it), the scene placed at scale 1.
+fn arm_table_entry<T: nalgebra::RealField + Copy>(
+    model: &Model<T>,
+    scene: &ArmScene<'_, T>,
+    law: &ArmLawConfig<T>,
+    cfg: &TrackerConfig<T>,
+    q: &JointVector<T>,
+    at: &Vector3<T>,
+) -> f64 {
+    let back = |x: T| nalgebra::try_convert::<T, f64>(x).unwrap_or(-1.0);
+    let Ok(placement) =
+        Placement::new_checked(T::one(), Vector3::zeros(), nalgebra::Matrix3::identity())
+    else {
+        return -30.0;
+    };
+    let weights = PointWeights {
+        clearance_weight: T::one(),
+        band: nalgebra::convert(0.05),
+    };
+    match ArmPoints::new_checked(model, &placement, scene, law, cfg, *q, weights) {
+        Ok(points) => {
+            let e = points.at(at);
+            back(e.cost) + e.map.iter().fold(0.0, |a, &m| a + back(m))
+        }
+        Err(_) => -31.0,
+    }
+}
+
 /// The tracking loop: initial configuration, a straight segment, bounded control periods.
 fn tracking(model: &Model<f64>, input: &KinematicsInput) -> f64 {
     let mut acc = 0.0;
@@ -302,7 +331,8 @@ fn tracking(model: &Model<f64>, input: &KinematicsInput) -> f64 {
 }
 
 /// The arm law (clearance dampers, the constrained least squares, time scaling), the start
-/// posture's swivel look-ahead, `settle` and the disturbance map, in `f64` and `f32`.
+/// posture's swivel look-ahead, `settle`, the disturbance map and the arm planner's table
+/// entry, in `f64` and `f32`.
 pub fn arm(model: &Model<f64>, input: &KinematicsInput) -> f64 {
     let Ok(shapes) = ArmShapes::new_checked(input.shapes.0, input.shapes.1) else {
         return -20.0;
@@ -350,6 +380,7 @@ fn arm_in<T: nalgebra::RealField + Copy>(
             acc += back(d.sum());
         }
     }
+    acc += arm_table_entry(model, &scene, &law, &cfg, &q, &to);
     let mut coarse = cfg;
     coarse.dt = cv(0.1);
     coarse.gain = cv(10.0);
