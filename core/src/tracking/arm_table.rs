@@ -53,7 +53,9 @@ pub enum PointClass {
 
 /// One point's entry of the arm table.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ArmPoint<T> {
+pub struct ArmPoint<T: nalgebra::Scalar> {
+    /// The configuration the tracker would hold there (`None`: the solve failed).
+    pub q: Option<JointVector<T>>,
     /// `D`, row-major, rad of base rotation per scene unit (zero when unreachable).
     pub map: [T; 9],
     /// Cost of visiting the point (scene length units).
@@ -142,6 +144,7 @@ impl<'s, 'a, T: RealField + Copy> ArmPoints<'s, 'a, T> {
             // Solved, but no clearance (no obstacle, or the kinematics failed): charged as
             // unreachable, with the map kept.
             return ArmPoint {
+                q: Some(q),
                 map,
                 ..self.unreachable()
             };
@@ -150,6 +153,7 @@ impl<'s, 'a, T: RealField + Copy> ArmPoints<'s, 'a, T> {
         let required = self.scene.required();
         let deficit = clamp((required + w.band - clearance) / w.band, T::zero(), c(2.0));
         ArmPoint {
+            q: Some(q),
             map,
             cost: w.clearance_weight * deficit,
             class: if deficit > T::zero() {
@@ -162,6 +166,7 @@ impl<'s, 'a, T: RealField + Copy> ArmPoints<'s, 'a, T> {
 
     fn unreachable(&self) -> ArmPoint<T> {
         ArmPoint {
+            q: None,
             map: [T::zero(); 9],
             cost: self.weights.clearance_weight * c(UNREACHABLE_COST),
             class: PointClass::Unreachable,
