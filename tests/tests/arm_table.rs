@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use host_sim::armplan::costs::arm_points;
 use host_sim::armplan::{ArmContext, ArmWeights, placed};
 use host_sim::model_file::load_model_file;
 use host_sim::planner::Prepared;
@@ -21,16 +22,16 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-#[test]
-fn paper_table_entries_match_an_independent_recomputation() {
-    let scene_path = root().join("scenes/paper.toml");
-    let model_path = root().join("models/srs7.toml");
-    let file = SceneFile::load(&scene_path).expect("paper scene");
+/// Runs `f` on the paper scene's grid, arm context (weights `w`) and per-point computation.
+fn with_paper_points(
+    w: ArmWeights,
+    f: impl FnOnce(&Prepared, &ArmContext<'_>, &ArmPoints<'_, '_, f64>),
+) {
+    let file = SceneFile::load(&root().join("scenes/paper.toml")).expect("paper scene");
     let workspace = file.workspace.expect("[workspace]");
     let p = Prepared::new(file, Heuristic::Ratio).expect("grid");
-    let model = load_model_file(&model_path).expect("model");
+    let model = load_model_file(&root().join("models/srs7.toml")).expect("model");
     let (placement, obstacles) = placed(&p.file, &workspace).expect("placement");
-    let w = ArmWeights::DEFAULT;
     let config = TrackerConfig::<f64>::reference();
     let ctx = ArmContext::new(
         &p,
@@ -43,21 +44,24 @@ fn paper_table_entries_match_an_independent_recomputation() {
         w,
     )
     .expect("context");
-    let weights = PointWeights {
-        clearance_weight: w.clearance_weight,
-        band: w.band_m,
-    };
-    let points = ArmPoints::new_checked(
-        ctx.model,
-        &ctx.placement,
-        &ctx.scene,
-        &ctx.law,
-        &ctx.config,
-        ctx.q_start,
-        weights,
-    )
-    .expect("points");
+    let points = arm_points(&ctx).expect("points");
+    f(&p, &ctx, &points);
+}
 
+#[test]
+fn paper_table_entries_match_an_independent_recomputation() {
+    let w = ArmWeights::DEFAULT;
+    with_paper_points(w, |p, ctx, points| check_entries(p, ctx, points, w));
+}
+
+fn check_entries(
+    p: &Prepared,
+    ctx: &ArmContext<'_>,
+    points: &ArmPoints<'_, '_, f64>,
+    w: ArmWeights,
+) {
+    let scene_path = root().join("scenes/paper.toml");
+    let model_path = root().join("models/srs7.toml");
     // The test's own arm, obstacles and placement.
     let arm = ArmFile::load(&model_path);
     let sref = SceneRef::load(&scene_path);
@@ -78,7 +82,7 @@ fn paper_table_entries_match_an_independent_recomputation() {
         v3(&rows[1]).transpose(),
         v3(&rows[2]).transpose(),
     ]);
-    let lim = model.model.params().limits;
+    let lim = ctx.model.params().limits;
 
     let (mut checked, mut penalised, mut clear) = (0, 0, 0);
     let live: Vec<u32> = (0..p.stats.points).filter(|&g| p.grid.is_live(g)).collect();
@@ -135,67 +139,41 @@ fn paper_table_entries_match_an_independent_recomputation() {
 
 #[test]
 fn a_point_beyond_reach_is_charged_as_unreachable() {
-    let scene_path = root().join("scenes/paper.toml");
-    let file = SceneFile::load(&scene_path).expect("paper scene");
-    let workspace = file.workspace.expect("[workspace]");
-    let p = Prepared::new(file, Heuristic::Ratio).expect("grid");
-    let model = load_model_file(&root().join("models/srs7.toml")).expect("model");
-    let (placement, obstacles) = placed(&p.file, &workspace).expect("placement");
-    let w = ArmWeights::DEFAULT;
-    let ctx = ArmContext::new(
-        &p,
-        &model.model,
-        &model.shapes,
-        placement,
-        &obstacles,
-        TrackerConfig::reference(),
-        1.0,
-        w,
-    )
-    .expect("context");
-    let weights = PointWeights {
+    let w = ArmWeights {
         clearance_weight: 1.5,
-        band: 0.05,
+        ..ArmWeights::DEFAULT
     };
-    let points = ArmPoints::new_checked(
-        ctx.model,
-        &ctx.placement,
-        &ctx.scene,
-        &ctx.law,
-        &ctx.config,
-        ctx.q_start,
-        weights,
-    )
-    .expect("points");
-    // 200 scene units = 10 m from the workspace: far beyond the 3 m arm.
-    let e = points.at(&Vector3::new(200.0, 0.0, 0.0));
-    assert_eq!(e.class, PointClass::Unreachable);
-    assert_eq!(e.q, None);
-    assert_eq!(e.map, [0.0; 9]);
-    assert_eq!(e.cost, 1.5 * 4.0);
-    // Bad weights are refused at construction.
-    for (cw, band) in [
-        (1.0, 0.0),
-        (-1.0, 0.05),
-        (f64::NAN, 0.05),
-        (1.0, f64::INFINITY),
-    ] {
-        let bad = PointWeights {
-            clearance_weight: cw,
-            band,
-        };
-        assert!(
-            ArmPoints::new_checked(
-                ctx.model,
-                &ctx.placement,
-                &ctx.scene,
-                &ctx.law,
-                &ctx.config,
-                ctx.q_start,
-                bad
-            )
-            .is_err(),
-            "{cw} {band}"
-        );
-    }
+    with_paper_points(w, |_, ctx, points| {
+        // 200 scene units = 10 m from the workspace: far beyond the 3 m arm.
+        let e = points.at(&Vector3::new(200.0, 0.0, 0.0));
+        assert_eq!(e.class, PointClass::Unreachable);
+        assert_eq!(e.q, None);
+        assert_eq!(e.map, [0.0; 9]);
+        assert_eq!(e.cost, 1.5 * 4.0);
+        // Bad weights are refused at construction.
+        for (cw, band) in [
+            (1.0, 0.0),
+            (-1.0, 0.05),
+            (f64::NAN, 0.05),
+            (1.0, f64::INFINITY),
+        ] {
+            let bad = PointWeights {
+                clearance_weight: cw,
+                band,
+            };
+            assert!(
+                ArmPoints::new_checked(
+                    ctx.model,
+                    &ctx.placement,
+                    &ctx.scene,
+                    &ctx.law,
+                    &ctx.config,
+                    ctx.q_start,
+                    bad
+                )
+                .is_err(),
+                "{cw} {band}"
+            );
+        }
+    });
 }

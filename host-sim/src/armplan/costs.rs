@@ -30,17 +30,16 @@ pub struct ArmTable {
     pub build_ms: f64,
 }
 
-/// Builds the table of `p`'s grid for the arm of `ctx` (module docs).
-pub fn build_table(ctx: &ArmContext<'_>, p: &Prepared) -> Result<ArmTable, CliError> {
-    let t = std::time::Instant::now();
-    let bad =
-        |e: &dyn std::fmt::Display| CliError::input(format!("{}: {e}", p.file.path.display()));
-    let w = &ctx.weights;
+/// The core's per-point computation for the arm of `ctx` (its weights, start solution, law
+/// and damping).
+pub fn arm_points<'s>(
+    ctx: &'s ArmContext<'_>,
+) -> Result<ArmPoints<'s, 's, f64>, spacearm_core::tracking::TrackError> {
     let weights = PointWeights {
-        clearance_weight: w.clearance_weight,
-        band: w.band_m,
+        clearance_weight: ctx.weights.clearance_weight,
+        band: ctx.weights.band_m,
     };
-    let points = ArmPoints::new_checked(
+    ArmPoints::new_checked(
         ctx.model,
         &ctx.placement,
         &ctx.scene,
@@ -49,7 +48,15 @@ pub fn build_table(ctx: &ArmContext<'_>, p: &Prepared) -> Result<ArmTable, CliEr
         ctx.q_start,
         weights,
     )
-    .map_err(|e| bad(&e))?;
+}
+
+/// Builds the table of `p`'s grid for the arm of `ctx` (module docs).
+pub fn build_table(ctx: &ArmContext<'_>, p: &Prepared) -> Result<ArmTable, CliError> {
+    let t = std::time::Instant::now();
+    let bad =
+        |e: &dyn std::fmt::Display| CliError::input(format!("{}: {e}", p.file.path.display()));
+    let w = &ctx.weights;
+    let points = arm_points(ctx).map_err(|e| bad(&e))?;
     let live: Vec<u32> = (0..p.stats.points).filter(|&g| p.grid.is_live(g)).collect();
     let data: Vec<ArmPoint<f64>> = live
         .par_iter()
