@@ -19,15 +19,21 @@ impl<const N: usize> GridPath<N> {
     /// Walks `moves` (offset indices) from the grid's start. `None` when a move is not a
     /// feasible one or the path does not end at the goal: callers can never hand out an
     /// invalid path by accident.
-    pub fn from_moves<const P: usize, const L: usize, const W: usize>(
-        grid: &Grid<P, L, W>,
+    pub fn from_moves<
+        const P: usize,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
+        grid: &Grid<P, L, W, S, B>,
         moves: &[u8],
     ) -> Option<Self> {
         let mut points: Vec<u32, N> = Vec::new();
         let mut at = grid.start();
         points.push(at).ok()?;
         for &o in moves {
-            if grid.mask(at) & (1u64 << (o & 63)) == 0 || usize::from(o) >= 64 {
+            if !grid.has_move(at, usize::from(o)) {
                 return None;
             }
             at = grid.target(at, usize::from(o));
@@ -55,9 +61,9 @@ impl<const N: usize> GridPath<N> {
     /// The stable digest of SPEC §5: 64-bit FNV-1a over, for every point in order, its
     /// plane, row and column as little-endian `u32`, then the length's IEEE-754 bits as a
     /// little-endian `u64`. Printed as 16 lowercase hex digits.
-    pub fn hash<const P: usize, const L: usize, const W: usize>(
+    pub fn hash<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>(
         &self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
     ) -> u64 {
         let mut h = fnv::FnvHasher::default();
         for &g in &self.points {
@@ -71,8 +77,14 @@ impl<const N: usize> GridPath<N> {
 }
 
 /// Exact length of a move sequence: a left fold of per-offset lengths (no square roots).
-pub fn exact_length<const P: usize, const L: usize, const W: usize>(
-    grid: &Grid<P, L, W>,
+pub fn exact_length<
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+>(
+    grid: &Grid<P, L, W, S, B>,
     moves: &[u8],
 ) -> f64 {
     moves

@@ -5,7 +5,7 @@
 //! that the whole planner for it fits the RAM budget of a small Cortex-M.
 
 use crate::colony::{Colony, Fixed, Float};
-use crate::grid::{Grid, words_for};
+use crate::grid::{Grid, WIDE_SLOTS, words_for};
 use crate::optimum::GridOptimum;
 use crate::path::GridPath;
 use crate::scene::{MainAxis, Scene, SceneError, SceneParams};
@@ -83,6 +83,20 @@ pub const HOST_MOVES: usize = 255;
 /// Iterations of history of the host preset.
 pub const HOST_ITERATIONS: usize = 1024;
 
+/// Bitmap words of the host preset.
+pub const HOST_WORDS: usize = words_for(HOST_POINTS);
+
+/// Grid points of the large host preset: 2^21, over 2 million (the paper scene at spacing
+/// 0.125 has 161 × 161 × 81 = 2,099,601, just over).
+pub const LARGE_POINTS: usize = 1 << 21;
+/// Live points of the large host preset (every point may be live).
+pub const LARGE_LIVE: usize = LARGE_POINTS;
+/// Bitmap words of the large host preset.
+pub const LARGE_WORDS: usize = words_for(LARGE_POINTS);
+/// Mask bytes per live point of the large host preset: 232 offsets, so windows up to
+/// [7, 7] (225) or [5, 10] (231).
+pub const LARGE_MASK_BYTES: usize = 29;
+
 /// A scene sized for a microcontroller.
 pub type SmallScene = Scene<SMALL_OBSTACLES>;
 /// A grid sized for the paper scene on a microcontroller.
@@ -97,7 +111,15 @@ pub type SmallOptimum = GridOptimum<SMALL_LIVE>;
 pub type SmallPath = GridPath<{ SMALL_MOVES + 1 }>;
 
 /// A grid for host tools (about 0.6 MB: allocate it on the heap).
-pub type HostGrid = Grid<HOST_POINTS, HOST_LIVE, { words_for(HOST_POINTS) }>;
+pub type HostGrid = Grid<HOST_POINTS, HOST_LIVE, HOST_WORDS>;
+/// A wide grid for host tools with large windows or many points (about 65 MB: allocate it
+/// on the heap, off the stack).
+pub type LargeGrid = Grid<LARGE_POINTS, LARGE_LIVE, LARGE_WORDS, WIDE_SLOTS, LARGE_MASK_BYTES>;
+/// The fixed-point colony for [`LargeGrid`].
+pub type LargeColony = Colony<Fixed, LARGE_POINTS, HOST_MOVES, HOST_ANTS, HOST_ITERATIONS>;
+/// Optimum scratch for [`LargeGrid`].
+pub type LargeOptimum = GridOptimum<LARGE_LIVE>;
+
 /// The fixed-point colony for [`HostGrid`].
 pub type HostColony = Colony<Fixed, HOST_POINTS, HOST_MOVES, HOST_ANTS, HOST_ITERATIONS>;
 /// The `f32` reference colony for [`HostGrid`].

@@ -46,8 +46,14 @@ pub fn candidates_per_run(scene: &Scene, config: &ColonyConfig) -> f64 {
 
 /// Refuses `runs` colony runs per configuration of `configs` on `p` when together they
 /// would evaluate more than [`MAX_CANDIDATES`] candidates; `what` names the option to lower.
-pub fn check_colony_work(
-    p: &Prepared,
+pub fn check_colony_work<
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+>(
+    p: &Prepared<P, L, W, S, B>,
     configs: &[ColonyConfig],
     runs: u64,
     what: &str,

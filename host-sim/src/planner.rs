@@ -1,21 +1,35 @@
 //! Running the core's planners on the host: one place that builds grids and runs colonies
 //! or the optimum, used by every command.
+//!
+//! Two grid types: the host's narrow grid ([`HostGrid`], windows of up to 56 offsets, the
+//! firmware's code paths) for every scene it holds, and the wide [`LargeGrid`] (windows up to
+//! [7, 7], 2 million points, [`spacearm_core::reference::LargeGrid`]) for those it does not
+//! ([`needs_large`]; `bench` and `plan`).
 
 use crate::error::CliError;
 use crate::scene_file::SceneFile;
 use spacearm_core::colony::{ColonyConfig, Fixed, Float, Kernel};
-use spacearm_core::grid::GridStats;
+use spacearm_core::frame::Frame;
+use spacearm_core::grid::{Grid, GridError, GridStats};
+use spacearm_core::optimum::{Corridors, GridOptimum};
 use spacearm_core::params::{Algorithm, Heuristic, KernelKind};
-use spacearm_core::reference::{HostGrid, HostOptimum, HostPath};
+use spacearm_core::reference::{HOST_POINTS, HostGrid, HostPath};
 use spacearm_core::scene::SceneField;
 use std::time::Instant;
 
-/// A scene with its grid built, ready for any number of runs.
-pub struct Prepared {
+/// A scene with its grid built, ready for any number of runs. The grid type's capacities
+/// are the parameters; the default is [`HostGrid`]'s.
+pub struct Prepared<
+    const P: usize = { spacearm_core::reference::HOST_POINTS },
+    const L: usize = { spacearm_core::reference::HOST_LIVE },
+    const W: usize = { spacearm_core::reference::HOST_WORDS },
+    const S: usize = { spacearm_core::grid::SLOTS },
+    const B: usize = { spacearm_core::grid::NARROW_MASK_BYTES },
+> {
     /// The scene file.
     pub file: SceneFile,
-    /// The built grid (about 0.6 MB, on the heap).
-    pub grid: Box<HostGrid>,
+    /// The built grid (on the heap: 0.6 MB for [`HostGrid`], 65 MB for a `LargeGrid`).
+    pub grid: Box<Grid<P, L, W, S, B>>,
     /// What the build found.
     pub stats: GridStats,
     /// The heuristic the grid holds.
@@ -24,22 +38,74 @@ pub struct Prepared {
     pub build_ms: f64,
 }
 
+/// [`Prepared`] on a [`LargeGrid`].
+pub type LargePrepared = Prepared<
+    { spacearm_core::reference::LARGE_POINTS },
+    { spacearm_core::reference::LARGE_LIVE },
+    { spacearm_core::reference::LARGE_WORDS },
+    { spacearm_core::grid::WIDE_SLOTS },
+    { spacearm_core::reference::LARGE_MASK_BYTES },
+>;
+
+/// Whether `file`'s grid needs the [`LargeGrid`]: a window of more than the narrow grid's
+/// 56 offsets, or more points than a [`HostGrid`] holds.
+pub fn needs_large(file: &SceneFile) -> bool {
+    let w = file.scene.params().window;
+    let offsets = (2 * usize::from(w[0]) + 1) * (2 * usize::from(w[1]) + 1);
+    let points = Frame::new(file.scene.params()).map_or(0, |f| f.len() as usize);
+    offsets > HostGrid::MAX_OFFSETS || points > HOST_POINTS
+}
+
+/// `Box::new(make())` for a type of any size: one too large for a thread's stack (a debug
+/// build makes the value on the stack before it moves it) is made on a thread whose stack
+/// holds it.
+pub fn boxed<T: Send>(make: fn() -> T) -> Result<Box<T>, CliError> {
+    let size = std::mem::size_of::<T>();
+    if size <= 1 << 20 {
+        return Ok(Box::new(make()));
+    }
+    std::thread::scope(|s| {
+        std::thread::Builder::new()
+            .stack_size(3 * size + (8 << 20))
+            .spawn_scoped(s, move || Box::new(make()))
+            .map_err(|e| CliError::internal(format!("cannot allocate the planner: {e}")))?
+            .join()
+            .map_err(|_| CliError::internal("allocating the planner failed"))
+    })
+}
+
 impl Prepared {
     /// Builds the grid; a grid too large or an unreachable goal is bad input (exit 2), and so
     /// is a scene with moving obstacles (these commands plan without time).
     pub fn new(file: SceneFile, heuristic: Heuristic) -> Result<Prepared, CliError> {
-        file.require_static()?;
-        Self::with_motion(file, heuristic)
+        Self::of(file, heuristic)
     }
 
     /// [`Prepared::new`] for a scene that may have moving obstacles: the grid of its static
     /// part (`host-sim simulate`).
     pub fn with_motion(file: SceneFile, heuristic: Heuristic) -> Result<Prepared, CliError> {
-        let mut grid = Box::new(HostGrid::new());
+        Self::of_static_part(file, heuristic)
+    }
+}
+
+impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>
+    Prepared<P, L, W, S, B>
+{
+    /// [`Prepared::new`] on this grid type.
+    pub fn of(file: SceneFile, heuristic: Heuristic) -> Result<Self, CliError> {
+        file.require_static()?;
+        Self::of_static_part(file, heuristic)
+    }
+
+    fn of_static_part(file: SceneFile, heuristic: Heuristic) -> Result<Self, CliError> {
+        let mut grid = boxed(Grid::<P, L, W, S, B>::new)?;
         let t = Instant::now();
-        let stats = grid
-            .build(&file.scene, heuristic)
-            .map_err(|e| file.field_error(SceneField::Spacing, &format!("grid.spacing: {e}")))?;
+        let stats = grid.build(&file.scene, heuristic).map_err(|e| match e {
+            GridError::TooManyOffsets { .. } => {
+                file.field_error(SceneField::Window, &format!("grid.window: {e}"))
+            }
+            _ => file.field_error(SceneField::Spacing, &format!("grid.spacing: {e}")),
+        })?;
         let build_ms = t.elapsed().as_secs_f64() * 1e3;
         if !stats.reachable {
             return Err(file.field_error(
@@ -121,35 +187,40 @@ impl Outcome {
 }
 
 /// Runs one request on a prepared scene.
-pub fn run(p: &Prepared, req: &Request) -> Result<Outcome, CliError> {
+pub fn run<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>(
+    p: &Prepared<P, L, W, S, B>,
+    req: &Request,
+) -> Result<Outcome, CliError> {
     run_inner(p, req, None)
 }
 
 /// [`run`], also copying the candidate move sequences for smoothing into `population`
 /// (the best path first, then the last iteration's ants; the optimum's own moves).
-fn run_inner(
-    p: &Prepared,
+fn run_inner<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>(
+    p: &Prepared<P, L, W, S, B>,
     req: &Request,
     population: Option<&mut Vec<Vec<u8>>>,
 ) -> Result<Outcome, CliError> {
-    let t = Instant::now();
-    let run = match (req.method, req.kernel) {
+    let (run, t) = match (req.method, req.kernel) {
         (Algorithm::Optimal, _) => {
-            let mut opt = Box::new(HostOptimum::new());
+            // Allocated (and zeroed) before the clock starts: its time is not the DP's.
+            let mut opt = boxed(GridOptimum::<L>::new)?;
+            let t = Instant::now();
             let path: HostPath = opt
                 .solve(&p.grid)
                 .map_err(|e| CliError::input(format!("{}: {e}", p.file.path.display())))?;
-            ColonyRun {
+            let run = ColonyRun {
                 path,
                 best_iteration: 0,
                 history: Vec::new(),
                 iterations: 0,
                 restarts: 0,
                 millis_to_best: None,
-            }
+            };
+            (run, t)
         }
-        (m, KernelKind::Fixed) => colony_run::<Fixed>(p, m, req, t, population)?,
-        (m, KernelKind::Float) => colony_run::<Float>(p, m, req, t, population)?,
+        (m, KernelKind::Fixed) => colony_run::<Fixed, P, L, W, S, B>(p, m, req, population)?,
+        (m, KernelKind::Float) => colony_run::<Float, P, L, W, S, B>(p, m, req, population)?,
     };
     let millis = t.elapsed().as_secs_f64() * 1e3;
     let ColonyRun {
@@ -183,8 +254,14 @@ fn run_inner(
 
 /// The outcome of a grid path found on `p` outside the usual runs (the arm planner's
 /// choice): `history` as given, no restarts, the best found at the end.
-pub fn outcome_of(
-    p: &Prepared,
+pub fn outcome_of<
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+>(
+    p: &Prepared<P, L, W, S, B>,
     path: &HostPath,
     best_iteration: u32,
     history: Vec<f64>,
@@ -221,25 +298,36 @@ struct ColonyRun {
     millis_to_best: Option<f64>,
 }
 
-type HostColonyOf<K> = spacearm_core::colony::Colony<
+type HostColonyOf<K, const P: usize> = spacearm_core::colony::Colony<
     K,
-    { spacearm_core::reference::HOST_POINTS },
+    P,
     { spacearm_core::reference::HOST_MOVES },
     { spacearm_core::reference::HOST_ANTS },
     { spacearm_core::reference::HOST_ITERATIONS },
 >;
 
-/// Steps a colony to its end, timing the iteration that found the best path (`t` started
-/// before the run).
-fn colony_run<K: Kernel>(
-    p: &Prepared,
+/// Steps a colony to its end, timing the iteration that found the best path; returns the
+/// run and when it started (after the colony's storage was allocated).
+fn colony_run<
+    K: Kernel,
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+>(
+    p: &Prepared<P, L, W, S, B>,
     method: Algorithm,
     req: &Request,
-    t: Instant,
     population: Option<&mut Vec<Vec<u8>>>,
-) -> Result<ColonyRun, CliError> {
-    // About 0.3 MB: on the heap, not on a rayon worker's stack.
-    let mut colony = Box::new(HostColonyOf::<K>::new());
+) -> Result<(ColonyRun, Instant), CliError>
+where
+    HostColonyOf<K, P>: Send,
+{
+    // 0.3 MB on a HostGrid, 4-8 MB on a LargeGrid: on the heap, not on a rayon worker's
+    // stack.
+    let mut colony = boxed(HostColonyOf::<K, P>::new)?;
+    let t = Instant::now();
     let mut config = req.config;
     config.algorithm = method;
     let bad = |e: spacearm_core::colony::ColonyError| {
@@ -274,22 +362,30 @@ fn colony_run<K: Kernel>(
         pop.extend(epochs);
         pop.extend(colony.ant_paths().map(<[u8]>::to_vec));
     }
-    Ok(ColonyRun {
+    let run = ColonyRun {
         path,
         best_iteration,
         history: colony.history().to_vec(),
         iterations: colony.history().len() as u32,
         restarts: colony.restarts(),
         millis_to_best,
-    })
+    };
+    Ok((run, t))
 }
 
 /// Keeps the best path of each pheromone epoch (the colony's distinct best paths across
 /// reinitialisations): the current epoch's best replaces the last entry while the epoch
 /// lasts, and a new epoch starts a new entry.
-fn collect_epoch_best<K: Kernel>(
-    colony: &HostColonyOf<K>,
-    grid: &HostGrid,
+fn collect_epoch_best<
+    K: Kernel,
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+>(
+    colony: &HostColonyOf<K, P>,
+    grid: &Grid<P, L, W, S, B>,
     epochs: &mut Vec<Vec<u8>>,
 ) {
     let Some(e) = colony.epoch_best(grid) else {
@@ -315,7 +411,16 @@ pub fn config_for(file: &SceneFile, method: Algorithm) -> ColonyConfig {
 
 /// Independent validity check of a world path against the scene geometry (not the grid's
 /// masks): endpoints, one plane per step, window, free points, clear segments.
-pub fn path_is_valid(p: &Prepared, o: &Outcome) -> bool {
+pub fn path_is_valid<
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+>(
+    p: &Prepared<P, L, W, S, B>,
+    o: &Outcome,
+) -> bool {
     let frame = match p.grid.frame() {
         Some(f) => *f,
         None => return false,
@@ -367,7 +472,16 @@ pub struct SmoothOutcome {
 /// bests and the last iteration's ants, for the optimum the best paths of up to
 /// [`SMOOTH_CORRIDORS`] distinct corridors of the grid (the first is the optimum itself).
 /// Each is screened with [`SMOOTH_SCREEN_ROUNDS`] rounds; the shortest is smoothed on and kept.
-pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutcome), CliError> {
+pub fn run_smoothed<
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+>(
+    p: &Prepared<P, L, W, S, B>,
+    req: &Request,
+) -> Result<(Outcome, SmoothOutcome), CliError> {
     use spacearm_core::smooth::{SmoothConfig, smooth, smooth_screened};
     let mut population = Vec::new();
     // The optimum's path comes from the corridor search's own sweeps (the same path, bit for
@@ -392,7 +506,7 @@ pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutco
             (s, 0, 1)
         } else {
             let (s, rank) =
-                smooth_screened::<_, _, _, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CORRIDORS>(
+                smooth_screened::<_, _, _, _, _, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CORRIDORS>(
                     &p.file.scene,
                     &p.grid,
                     corridors.iter().map(|c| c.as_slice()),
@@ -409,14 +523,15 @@ pub fn run_smoothed(p: &Prepared, req: &Request) -> Result<(Outcome, SmoothOutco
                 distinct.push(m);
             }
         }
-        let (s, rank) = smooth_screened::<_, _, _, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CANDIDATES>(
-            &p.file.scene,
-            &p.grid,
-            population.iter().map(Vec::as_slice),
-            &config,
-            SMOOTH_SCREEN_ROUNDS,
-        )
-        .map_err(bad)?;
+        let (s, rank) =
+            smooth_screened::<_, _, _, _, _, _, _, _, SMOOTH_WAYPOINTS, SMOOTH_CANDIDATES>(
+                &p.file.scene,
+                &p.grid,
+                population.iter().map(Vec::as_slice),
+                &config,
+                SMOOTH_SCREEN_ROUNDS,
+            )
+            .map_err(bad)?;
         (s, rank, distinct.len().min(SMOOTH_CANDIDATES))
     };
     let millis = t.elapsed().as_secs_f64() * 1e3;
@@ -438,17 +553,22 @@ pub const SMOOTH_SCREEN_ROUNDS: u8 = 4;
 
 /// The grid optimum and the best paths of up to [`SMOOTH_CORRIDORS`] distinct corridors of
 /// the grid, shortest first (the first is the optimum's): [`spacearm_core::optimum::Corridors`].
-fn dp_corridors(p: &Prepared) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {
-    // Both scratches (about 0.6 MB each) pass through the stack in a debug build: there on a
-    // thread of its own with room for them, whatever the caller's stack (a test's is 2 MB).
-    // A release build boxes them in place; a thread there would cost more than both sweeps
-    // (its start waits for a core on a loaded machine: 15-36 ms measured against ~1 ms).
-    if !cfg!(debug_assertions) {
+fn dp_corridors<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>(
+    p: &Prepared<P, L, W, S, B>,
+) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {
+    // Both scratches (about 0.6 MB each on a HostGrid, 19 and 34 MB on a LargeGrid) pass
+    // through the stack in a debug build: there on a thread of its own with room for them,
+    // whatever the caller's stack (a test's is 2 MB). A release build boxes the small ones in
+    // place; a thread there would cost more than both sweeps (its start waits for a core on a
+    // loaded machine: 15-36 ms measured against ~1 ms).
+    let scratch = std::mem::size_of::<GridOptimum<L>>() + std::mem::size_of::<Corridors<L>>();
+    if !cfg!(debug_assertions) && scratch <= 4 << 20 {
         return corridors_on_this_thread(p);
     }
+    let stack = (32 << 20).max(3 * scratch);
     std::thread::scope(|s| {
         std::thread::Builder::new()
-            .stack_size(32 << 20)
+            .stack_size(stack)
             .spawn_scoped(s, || corridors_on_this_thread(p))
             .map_err(|e| CliError::internal(format!("cannot start the corridor search: {e}")))?
             .join()
@@ -456,10 +576,18 @@ fn dp_corridors(p: &Prepared) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {
     })
 }
 
-fn corridors_on_this_thread(p: &Prepared) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {
-    use spacearm_core::optimum::{CorridorConfig, Corridors};
-    let mut dp = Box::new(HostOptimum::new());
-    let mut fw = Box::new(Corridors::new());
+fn corridors_on_this_thread<
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+>(
+    p: &Prepared<P, L, W, S, B>,
+) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {
+    use spacearm_core::optimum::CorridorConfig;
+    let mut dp = Box::new(GridOptimum::<L>::new());
+    let mut fw = Box::new(Corridors::<L>::new());
     let refused = |e: spacearm_core::optimum::OptimumError| {
         CliError::input(format!("{}: {e}", p.file.path.display()))
     };

@@ -26,6 +26,11 @@ pub fn params(raw: &RawScene) -> SceneParams {
 
 /// `Scene::new_checked` on a raw scene.
 pub fn scene(raw: &RawScene) -> Result<Scene, SceneError> {
+    scene_of(raw)
+}
+
+/// [`scene`] with room for `O` obstacles.
+pub fn scene_of<const O: usize>(raw: &RawScene) -> Result<Scene<O>, SceneError> {
     Scene::new_checked(params(raw), &raw.obstacle_slices())
 }
 
@@ -47,8 +52,15 @@ pub fn small_grid(raw: &RawScene) -> Result<(Scene, Box<SmallGrid>), BuildError>
 }
 
 /// World points of a grid path, as plain triples.
-pub fn world_points<const P: usize, const L: usize, const W: usize, const M: usize>(
-    grid: &Grid<P, L, W>,
+pub fn world_points<
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+    const M: usize,
+>(
+    grid: &Grid<P, L, W, S, B>,
     path: &GridPath<M>,
 ) -> Vec<P3> {
     path.points()

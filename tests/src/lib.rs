@@ -40,6 +40,7 @@ mod graph;
 mod hull_ref;
 pub mod kinematics_ref;
 mod lattice;
+pub mod many;
 pub mod moving;
 pub mod qemu;
 pub mod runs;

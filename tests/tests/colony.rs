@@ -268,7 +268,7 @@ fn unbuilt_unreachable_and_oversized_grids_are_refused() {
     }
     let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
     assert_eq!(
-        dp.solve::<_, _, 25>(&*grid).err(),
+        dp.solve::<_, _, _, _, 25>(&*grid).err(),
         Some(spacearm_core::optimum::OptimumError::Unreachable)
     );
 

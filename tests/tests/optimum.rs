@@ -192,8 +192,8 @@ fn result_capacity_too_small_is_path_too_long() {
     let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
     // 21 points do not fit a path of capacity 20.
     assert_eq!(
-        dp.solve::<_, _, 20>(&grid).err(),
+        dp.solve::<_, _, _, _, 20>(&grid).err(),
         Some(OptimumError::PathTooLong)
     );
-    assert!(dp.solve::<_, _, 21>(&grid).is_ok());
+    assert!(dp.solve::<_, _, _, _, 21>(&grid).is_ok());
 }

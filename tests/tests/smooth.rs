@@ -273,9 +273,13 @@ fn the_firmware_sized_population_path_is_valid_and_not_longer() {
     let ants = colony.ant_paths().count();
     assert_eq!(ants, usize::from(config.ants));
     let candidates = core::iter::once(best.moves).chain(colony.ant_paths());
-    let (s, rank): (Smoothed<64>, usize) =
-        smooth_best_of::<_, _, _, _, _, _, 64, 4>(&scene, &grid, candidates, &SmoothConfig::new())
-            .unwrap();
+    let (s, rank): (Smoothed<64>, usize) = smooth_best_of::<_, _, _, _, _, _, _, _, 64, 4>(
+        &scene,
+        &grid,
+        candidates,
+        &SmoothConfig::new(),
+    )
+    .unwrap();
     assert!(rank < 4);
     assert!(
         s.length() <= best.length,

@@ -22,6 +22,7 @@
 use super::walk::rule;
 use super::wheel::Wheel;
 use super::{Algorithm, Colony, ColonyError, Kernel, Progress, State};
+use super::{NB, NS};
 use crate::grid::{Grid, MAX_OFFSETS, Offsets};
 use rand_core::Rng;
 
@@ -364,10 +365,17 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         let rule = self.rule();
         for a in 0..usize::from(self.config.ants).min(A) {
             match rule {
-                rule::RATIO => self.walk::<R, L, W, { rule::RATIO }>(grid, rng, a, &mut wheel),
-                rule::DETOUR => self.walk::<R, L, W, { rule::DETOUR }>(grid, rng, a, &mut wheel),
-                rule::BETA => self.walk::<R, L, W, { rule::BETA }>(grid, rng, a, &mut wheel),
-                _ => self.walk::<R, L, W, { rule::CLASSIC }>(grid, rng, a, &mut wheel),
+                rule::RATIO => {
+                    self.walk::<R, L, W, { NS }, { NB }, { rule::RATIO }>(grid, rng, a, &mut wheel)
+                }
+                rule::DETOUR => {
+                    self.walk::<R, L, W, { NS }, { NB }, { rule::DETOUR }>(grid, rng, a, &mut wheel)
+                }
+                rule::BETA => {
+                    self.walk::<R, L, W, { NS }, { NB }, { rule::BETA }>(grid, rng, a, &mut wheel)
+                }
+                _ => self
+                    .walk::<R, L, W, { NS }, { NB }, { rule::CLASSIC }>(grid, rng, a, &mut wheel),
             }?;
             if let (Some(path), Some(len)) = (self.paths.get(a), self.lens.get_mut(a)) {
                 let extra = costs.extra(grid, path.get(..self.moves).unwrap_or(&[]));

@@ -17,8 +17,14 @@ pub(super) struct Detour<'a> {
 
 impl<'a> Detour<'a> {
     #[inline(always)]
-    pub(super) fn new<const P: usize, const L: usize, const W: usize>(
-        grid: &'a Grid<P, L, W>,
+    pub(super) fn new<
+        const P: usize,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
+        grid: &'a Grid<P, L, W, S, B>,
         at: u32,
         beta: u8,
     ) -> Self {
@@ -32,7 +38,12 @@ impl<'a> Detour<'a> {
     /// The code of candidate `c` with target code `eta`; `ONE`: β is known to be 1.
     #[inline(always)]
     pub(super) fn x<const ONE: bool>(&self, eta: u16, c: Candidate) -> u32 {
-        let d = c.of(self.codes).unwrap_or(0);
+        self.x_with::<ONE>(eta, c.of(self.codes).unwrap_or(0))
+    }
+
+    /// [`Detour::x`] for an offset whose detour code is `d` (the wide walk's).
+    #[inline(always)]
+    pub(super) fn x_with<const ONE: bool>(&self, eta: u16, d: u16) -> u32 {
         // The point codes wrap (mod 2^16), so only their difference is taken modulo 2^16;
         // the offset's code is small (below 2^13: λ·D/h0 of one move) and added after, so
         // that a far worse target clamps high rather than wrapping round to the best

@@ -33,6 +33,7 @@ mod timed_tests;
 mod tuned_tests;
 mod walk;
 mod wheel;
+mod wide;
 
 pub use crate::params::{Algorithm, Preset};
 pub use arm::{ArmCosts, ArmCostsError, angle as rotation_angle, compose as compose_rotation};
@@ -49,6 +50,11 @@ use crate::grid::{Grid, Heuristic};
 use crate::path::{GridPath, exact_length};
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro128PlusPlus;
+
+/// The narrow grid's table slots and mask bytes: the arm and timed walks run on narrow
+/// grids only and name them in their turbofish.
+const NS: usize = crate::grid::SLOTS;
+const NB: usize = crate::grid::NARROW_MASK_BYTES;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum State {
@@ -145,9 +151,9 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 
     /// Validates the configuration against the grid and the capacities, seeds the random
     /// source (`Xoshiro128PlusPlus::seed_from_u64(seed)`) and resets the pheromone.
-    pub fn start<const L: usize, const W: usize>(
+    pub fn start<const L: usize, const W: usize, const S: usize, const B: usize>(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
         config: &ColonyConfig,
         seed: u64,
     ) -> Result<(), ColonyError> {
@@ -193,9 +199,9 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// Runs one iteration: every ant walks start to goal, then the pheromone update.
-    pub fn step<const L: usize, const W: usize>(
+    pub fn step<const L: usize, const W: usize, const S: usize, const B: usize>(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
     ) -> Result<Progress, ColonyError> {
         match self.state {
             State::Idle => return Err(ColonyError::NotStarted),
@@ -212,7 +218,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         #[cfg(not(feature = "reference-walk"))]
         let walked = self.walk_all(grid, &mut rng);
         #[cfg(feature = "reference-walk")]
-        let walked = if self.reference {
+        let walked = if self.reference && Grid::<P, L, W, S, B>::NARROW {
             self.reference_walk_all(grid, &mut rng)
         } else {
             self.walk_all(grid, &mut rng)
@@ -239,9 +245,9 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 
     /// Steps until the configured number of iterations is done, or the stopping rule
     /// ([`ColonyConfig::stop_after`]) ends the run.
-    pub fn run<const L: usize, const W: usize>(
+    pub fn run<const L: usize, const W: usize, const S: usize, const B: usize>(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
     ) -> Result<Progress, ColonyError> {
         let mut last = self.step(grid)?;
         for _ in 1..self.config.iterations {
@@ -263,9 +269,15 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// The best path so far as grid points; `M` must hold planes points.
-    pub fn best_path<const M: usize, const L: usize, const W: usize>(
+    pub fn best_path<
+        const M: usize,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
     ) -> Option<GridPath<M>> {
         GridPath::from_moves(grid, self.best()?.moves)
     }
@@ -288,9 +300,9 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// The best path since the last pheromone (re)initialisation, the one the global update
     /// reinforces (none right after a reinitialisation). Across reinitialisations these are
     /// the colony's distinct best paths, for post-processing such as smoothing.
-    pub fn epoch_best<const L: usize, const W: usize>(
+    pub fn epoch_best<const L: usize, const W: usize, const S: usize, const B: usize>(
         &self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
     ) -> Option<Best<'_>> {
         let moves = self.epoch_moves.get(..self.moves).unwrap_or(&[]);
         self.has_epoch.then(|| Best {
@@ -330,7 +342,11 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 
     /// Records ant `a`'s path as the epoch's best when it is strictly shorter than that, and
     /// as the run's best when it is strictly shorter than that too.
-    fn offer_best<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>, a: usize) {
+    fn offer_best<const L: usize, const W: usize, const S: usize, const B: usize>(
+        &mut self,
+        grid: &Grid<P, L, W, S, B>,
+        a: usize,
+    ) {
         self.offer(a, |moves| exact_length(grid, moves));
     }
 

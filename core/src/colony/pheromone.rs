@@ -10,7 +10,10 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// Improved colony, eqs. (12)–(13): every point of the best path so far moves toward
     /// K / L_best. "So far" is since the last pheromone (re)initialisation: without
     /// [`ColonyConfig::restart_after`](super::ColonyConfig::restart_after), the whole run.
-    pub(super) fn reinforce_best<const L: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>) {
+    pub(super) fn reinforce_best<const L: usize, const W: usize, const S: usize, const B: usize>(
+        &mut self,
+        grid: &Grid<P, L, W, S, B>,
+    ) {
         self.reinforce_best_from(grid, || grid.start());
     }
 
@@ -20,9 +23,14 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// are the README's: with the start computed first, 28 fewer per iteration on a
     /// Cortex-M4, which would have changed them).
     #[inline(always)]
-    pub(super) fn reinforce_best_from<const L: usize, const W: usize>(
+    pub(super) fn reinforce_best_from<
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
         from: impl FnOnce() -> u32,
     ) {
         if !self.has_epoch {
@@ -46,18 +54,28 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 
     /// Classic Ant System: evaporation on every point, then each ant deposits Q / L_k on
     /// the points of its own path.
-    pub(super) fn evaporate_and_deposit<const L: usize, const W: usize>(
+    pub(super) fn evaporate_and_deposit<
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
     ) {
         self.evaporate_and_deposit_from(grid, grid.start(), u64::MAX);
     }
 
     /// [`Self::evaporate_and_deposit`] for paths from `from`; only the ants whose bit is set
     /// in `finished` deposit (a timed ant that was dropped has no path to reward).
-    pub(super) fn evaporate_and_deposit_from<const L: usize, const W: usize>(
+    pub(super) fn evaporate_and_deposit_from<
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
         from: u32,
         finished: u64,
     ) {

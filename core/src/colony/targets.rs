@@ -12,9 +12,9 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// The tables one decision reads, taken out of the grid and the colony once so that
     /// the candidate loop keeps their addresses in registers.
     #[inline(always)]
-    pub(super) fn tables<'a, const L: usize, const W: usize>(
+    pub(super) fn tables<'a, const L: usize, const W: usize, const S: usize, const B: usize>(
         &'a self,
-        grid: &'a Grid<P, L, W>,
+        grid: &'a Grid<P, L, W, S, B>,
         at: u32,
     ) -> Tables<'a, K> {
         let from = at as usize;
@@ -28,9 +28,9 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// The decision's [`Window`], when the grid's window is narrow enough and the slice
     /// from `at` fits the tables (all but the last plane or so).
     #[inline(always)]
-    pub(super) fn window<'a, const L: usize, const W: usize>(
+    pub(super) fn window<'a, const L: usize, const W: usize, const S: usize, const B: usize>(
         &'a self,
-        grid: &'a Grid<P, L, W>,
+        grid: &'a Grid<P, L, W, S, B>,
         at: u32,
     ) -> Option<Window<'a, K>> {
         let (d0, rel) = grid.offsets().window()?;

@@ -22,6 +22,7 @@
 use super::walk::rule;
 use super::wheel::Wheel;
 use super::{Colony, ColonyConfig, ColonyError, Kernel, Progress, State};
+use super::{NB, NS};
 use crate::grid::Grid;
 use crate::law;
 use crate::motion::{Dynamic, TimedPlan};
@@ -280,15 +281,16 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         ants.dropped = 0;
         for a in 0..usize::from(self.config.ants).min(A) {
             let arrival = match rule {
-                rule::RATIO => self.walk_timed::<D, L, W, { rule::RATIO }>(
+                rule::RATIO => self.walk_timed::<D, L, W, { NS }, { NB }, { rule::RATIO }>(
                     grid, dynamic, rng, a, &mut wheel, ants,
                 ),
-                rule::DETOUR => self.walk_timed::<D, L, W, { rule::DETOUR }>(
+                rule::DETOUR => self.walk_timed::<D, L, W, { NS }, { NB }, { rule::DETOUR }>(
                     grid, dynamic, rng, a, &mut wheel, ants,
                 ),
-                rule::BETA => self
-                    .walk_timed::<D, L, W, { rule::BETA }>(grid, dynamic, rng, a, &mut wheel, ants),
-                _ => self.walk_timed::<D, L, W, { rule::CLASSIC }>(
+                rule::BETA => self.walk_timed::<D, L, W, { NS }, { NB }, { rule::BETA }>(
+                    grid, dynamic, rng, a, &mut wheel, ants,
+                ),
+                _ => self.walk_timed::<D, L, W, { NS }, { NB }, { rule::CLASSIC }>(
                     grid, dynamic, rng, a, &mut wheel, ants,
                 ),
             }?;
@@ -311,7 +313,14 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// One ant's timed walk; `Some(arrival time)` at the goal, `None` when it was dropped.
-    fn walk_timed<D: Dynamic, const L: usize, const W: usize, const RULE: u8>(
+    fn walk_timed<
+        D: Dynamic,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+        const RULE: u8,
+    >(
         &mut self,
         grid: &Grid<P, L, W>,
         dynamic: &D,
@@ -355,7 +364,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
                 return Ok(None);
             }
             let o = if improved {
-                self.choose_improved::<_, L, W, RULE>(grid, rng, at, mask, wheel)
+                self.choose_improved::<_, L, W, { NS }, { NB }, RULE>(grid, rng, at, mask, wheel)
             } else {
                 self.choose_classic(grid, rng, at, mask, wheel)
             };

@@ -40,20 +40,37 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     Colony<K, P, N, A, I>
 {
     /// All ants of one iteration, each offered as the new best when it is shorter.
-    pub(super) fn walk_all<R: Rng, const L: usize, const W: usize>(
+    pub(super) fn walk_all<
+        R: Rng,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
         rng: &mut R,
     ) -> Result<(), ColonyError> {
         // Cleared once per iteration, not per decision: a roulette only reads what it wrote.
         let mut wheel = Wheel::<K>::new();
         let rule = self.rule();
+        if !Grid::<P, L, W, S, B>::NARROW {
+            for a in 0..usize::from(self.config.ants).min(A) {
+                self.walk_wide(grid, rng, a, rule)?;
+                self.offer_best(grid, a);
+            }
+            return Ok(());
+        }
         for a in 0..usize::from(self.config.ants).min(A) {
             match rule {
-                rule::RATIO => self.walk::<R, L, W, { rule::RATIO }>(grid, rng, a, &mut wheel),
-                rule::DETOUR => self.walk::<R, L, W, { rule::DETOUR }>(grid, rng, a, &mut wheel),
-                rule::BETA => self.walk::<R, L, W, { rule::BETA }>(grid, rng, a, &mut wheel),
-                _ => self.walk::<R, L, W, { rule::CLASSIC }>(grid, rng, a, &mut wheel),
+                rule::RATIO => {
+                    self.walk::<R, L, W, S, B, { rule::RATIO }>(grid, rng, a, &mut wheel)
+                }
+                rule::DETOUR => {
+                    self.walk::<R, L, W, S, B, { rule::DETOUR }>(grid, rng, a, &mut wheel)
+                }
+                rule::BETA => self.walk::<R, L, W, S, B, { rule::BETA }>(grid, rng, a, &mut wheel),
+                _ => self.walk::<R, L, W, S, B, { rule::CLASSIC }>(grid, rng, a, &mut wheel),
             }?;
             self.offer_best(grid, a);
         }
@@ -74,9 +91,16 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// One ant's walk under rule `RULE` (a constant: each rule gets a loop of its own).
-    pub(super) fn walk<R: Rng, const L: usize, const W: usize, const RULE: u8>(
+    pub(super) fn walk<
+        R: Rng,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+        const RULE: u8,
+    >(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
         rng: &mut R,
         a: usize,
         wheel: &mut Wheel<K>,
@@ -90,7 +114,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
                 return Err(ColonyError::Stuck);
             }
             let o = if improved {
-                self.choose_improved::<R, L, W, RULE>(grid, rng, at, mask, wheel)
+                self.choose_improved::<R, L, W, S, B, RULE>(grid, rng, at, mask, wheel)
             } else {
                 self.choose_classic(grid, rng, at, mask, wheel)
             };
@@ -114,9 +138,16 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// Eq. (10): with probability q0 the largest τ·η (ties to the lowest offset), else the
     /// roulette wheel of eq. (9).
     #[inline(always)]
-    pub(super) fn choose_improved<R: Rng, const L: usize, const W: usize, const RULE: u8>(
+    pub(super) fn choose_improved<
+        R: Rng,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+        const RULE: u8,
+    >(
         &self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
         rng: &mut R,
         at: u32,
         mask: u64,
@@ -127,10 +158,12 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             return roulette_or_argmax_classic(self, grid, rng, at, mask, wheel, greedy);
         }
         match self.window(grid, at) {
-            Some(w) => self.improved_on::<R, _, L, W, RULE>(grid, rng, at, mask, wheel, greedy, w),
+            Some(w) => {
+                self.improved_on::<R, _, L, W, S, B, RULE>(grid, rng, at, mask, wheel, greedy, w)
+            }
             None => {
                 let t = self.tables(grid, at);
-                self.improved_on::<R, _, L, W, RULE>(grid, rng, at, mask, wheel, greedy, t)
+                self.improved_on::<R, _, L, W, S, B, RULE>(grid, rng, at, mask, wheel, greedy, t)
             }
         }
     }
@@ -138,9 +171,17 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// [`Colony::choose_improved`] through the targets `tables` gives.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn improved_on<R: Rng, T: Targets<K>, const L: usize, const W: usize, const RULE: u8>(
+    fn improved_on<
+        R: Rng,
+        T: Targets<K>,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+        const RULE: u8,
+    >(
         &self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
         rng: &mut R,
         at: u32,
         mask: u64,
@@ -156,13 +197,13 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
             return if greedy {
                 argmax::<K>(
                     mask,
-                    self.detour_weigher::<T, L, W, false>(grid, at, tables),
+                    self.detour_weigher::<T, L, W, S, B, false>(grid, at, tables),
                 )
             } else if T::HOT && self.consts_beta_one {
-                let weigh = self.detour_weigher::<T, L, W, true>(grid, at, tables);
+                let weigh = self.detour_weigher::<T, L, W, S, B, true>(grid, at, tables);
                 roulette::<K, R>(mask, rng, wheel, move |c| K::drawable(weigh(c)))
             } else {
-                let weigh = self.detour_weigher::<T, L, W, false>(grid, at, tables);
+                let weigh = self.detour_weigher::<T, L, W, S, B, false>(grid, at, tables);
                 roulette::<K, R>(mask, rng, wheel, move |c| K::drawable(weigh(c)))
             };
         }
@@ -179,9 +220,15 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// Ant System: roulette wheel over τ^α·η^β (α = 1).
-    pub(super) fn choose_classic<R: Rng, const L: usize, const W: usize>(
+    pub(super) fn choose_classic<
+        R: Rng,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
         rng: &mut R,
         at: u32,
         mask: u64,
@@ -189,7 +236,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     ) -> usize {
         let tables = self.tables(grid, at);
         if self.heuristic == Heuristic::Detour {
-            let weigh = self.detour_weigher::<_, L, W, false>(grid, at, tables);
+            let weigh = self.detour_weigher::<_, L, W, S, B, false>(grid, at, tables);
             return roulette::<K, R>(mask, rng, wheel, move |c| K::drawable(weigh(c)));
         }
         roulette::<K, R>(mask, rng, wheel, self.classic_weigher(grid, tables))
@@ -198,9 +245,17 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// The detour weight of each offset of the decision at `at` (what the argmax compares;
     /// a roulette draws on its [`Kernel::drawable`]). `ONE`: β is known to be 1.
     #[inline(always)]
-    fn detour_weigher<'a, T: Targets<K> + 'a, const L: usize, const W: usize, const ONE: bool>(
+    fn detour_weigher<
+        'a,
+        T: Targets<K> + 'a,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+        const ONE: bool,
+    >(
         &self,
-        grid: &'a Grid<P, L, W>,
+        grid: &'a Grid<P, L, W, S, B>,
         at: u32,
         tables: T,
     ) -> impl Fn(Candidate) -> K::Weight + Copy + 'a {
@@ -213,9 +268,16 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 
     /// The classic weight τ·(η·f)^β of each offset of a decision on a ratio or product grid.
     #[inline(always)]
-    fn classic_weigher<'a, T: Targets<K> + 'a, const L: usize, const W: usize>(
+    fn classic_weigher<
+        'a,
+        T: Targets<K> + 'a,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &'a self,
-        grid: &'a Grid<P, L, W>,
+        grid: &'a Grid<P, L, W, S, B>,
         tables: T,
     ) -> impl Fn(Candidate) -> K::Sum + Copy + 'a {
         let factor = grid.offsets().factor_table(self.literal);
@@ -251,9 +313,11 @@ fn roulette_or_argmax_classic<
     const I: usize,
     const L: usize,
     const W: usize,
+    const S: usize,
+    const B: usize,
 >(
     colony: &Colony<K, P, N, A, I>,
-    grid: &Grid<P, L, W>,
+    grid: &Grid<P, L, W, S, B>,
     rng: &mut R,
     at: u32,
     mask: u64,

@@ -21,8 +21,8 @@ use crate::frame::{Frame, GridCoord};
 /// and its consistency, `Q*(p) <= D + Q*(next)`, on every move of the paper grid; should a
 /// bound fall short of consistency elsewhere, the colony clamps rather than misreads). One
 /// pass over the window per point, once, at build time. `0` on or past the goal's plane.
-pub(crate) fn remaining_lower_bound(
-    offsets: &Offsets,
+pub(crate) fn remaining_lower_bound<const S: usize>(
+    offsets: &Offsets<S>,
     frame: &Frame,
     from: GridCoord,
     goal: GridCoord,
@@ -33,7 +33,13 @@ pub(crate) fn remaining_lower_bound(
 }
 
 /// [`remaining_lower_bound`] for `n` moves of steps `h` summing to `(dj, dk)`.
-pub(crate) fn moves_lower_bound(offsets: &Offsets, n: u32, dj: u32, dk: u32, h: [f64; 3]) -> f64 {
+pub(crate) fn moves_lower_bound<const S: usize>(
+    offsets: &Offsets<S>,
+    n: u32,
+    dj: u32,
+    dk: u32,
+    h: [f64; 3],
+) -> f64 {
     LowerBounds::new().bound(offsets, n, dj, dk, h)
 }
 
@@ -63,9 +69,9 @@ impl LowerBounds {
     }
 
     /// The bound of [`moves_lower_bound`]; `offsets` and `h` must be the same on every call.
-    pub(crate) fn bound(
+    pub(crate) fn bound<const S: usize>(
         &mut self,
-        offsets: &Offsets,
+        offsets: &Offsets<S>,
         n: u32,
         dj: u32,
         dk: u32,
@@ -113,7 +119,7 @@ fn cell_key(qj: u32, qk: u32, upper: bool) -> u32 {
 }
 
 /// The largest row and column steps of the window.
-fn half_widths(offsets: &Offsets) -> (u32, u32) {
+fn half_widths<const S: usize>(offsets: &Offsets<S>) -> (u32, u32) {
     let (mut wa, mut wb) = (0u32, 0u32);
     for o in 0..offsets.count() {
         let (a, b) = offsets.step(o);
@@ -124,7 +130,10 @@ fn half_widths(offsets: &Offsets) -> (u32, u32) {
 }
 
 /// The slopes `(u, v)` of the plane through the move lengths at the corners of the upper
-/// (`upper`) or lower triangle of lattice cell `(qj, qk)`.
+/// (`upper`) or lower triangle of lattice cell `(qj, qk)`. Inlined, as it was before the
+/// callers became generic over the table slots (outlined, the narrow grid's build measured
+/// 0.8 M more instructions on the M4F: the one large build function is allocated anew).
+#[inline(always)]
 fn multipliers(qj: u32, qk: u32, upper: bool, h: [f64; 3]) -> (f64, f64) {
     let f = |a: u32, b: u32| {
         let (y, z) = (f64::from(a) * h[1], f64::from(b) * h[2]);
@@ -142,7 +151,7 @@ fn multipliers(qj: u32, qk: u32, upper: bool, h: [f64; 3]) -> (f64, f64) {
 }
 
 /// `min_o (D(o) − u·a(o) − v·b(o))` over the window.
-fn window_min(offsets: &Offsets, u: f64, v: f64) -> f64 {
+fn window_min<const S: usize>(offsets: &Offsets<S>, u: f64, v: f64) -> f64 {
     let mut g = f64::INFINITY;
     for o in 0..offsets.count() {
         let (a, b) = offsets.step(o);

@@ -15,7 +15,13 @@
 //!   The distance part D lives in the per-offset [`Offsets`] tables.
 //!
 //! Capacities are const generics: `P` grid points, `L` live points, `W = ⌈P/32⌉` bitmap
-//! words (checked at compile time). A scene that does not fit is a [`GridError`].
+//! words (checked at compile time), and the window's: `S` offset-table slots and `B` mask
+//! bytes per live point. The default, `S = 64, B = 7`, is the *narrow* grid the firmware
+//! keeps (at most [`MAX_OFFSETS`] = 56 offsets, a window of [3, 3]); a *wide* grid
+//! ([`WideGrid`]-style: `S` = [`WIDE_SLOTS`], `B` up to 32) holds up to `8·B` offsets (a
+//! byte per move: at most 255), for the host. Narrow code paths are chosen by the constants
+//! (`B == 7`), so a narrow grid compiles to the code it had before wide grids existed. A
+//! scene that does not fit is a [`GridError`].
 
 mod build;
 #[cfg(test)]
@@ -27,8 +33,10 @@ pub(crate) use offsets::quantize_ratio;
 
 pub use crate::params::{Heuristic, MAX_OFFSETS};
 pub use build::probe::FilterCounts;
-pub use offsets::{DETOUR_CODE_PER_HALVING, LENGTH_FRAC_BITS, Offsets, detour_code};
-pub(crate) use offsets::{SLOTS, WINDOW_SPAN};
+pub(crate) use offsets::WINDOW_SPAN;
+pub use offsets::{
+    DETOUR_CODE_PER_HALVING, LENGTH_FRAC_BITS, Offsets, SLOTS, WIDE_SLOTS, detour_code,
+};
 
 use crate::frame::{Frame, GridCoord};
 use crate::geometry::Vec3;
@@ -62,6 +70,13 @@ pub enum GridError {
         /// Capacity of this grid type.
         capacity: u32,
     },
+    /// The window has more offsets than this grid type's mask holds.
+    TooManyOffsets {
+        /// Offsets of the scene's window, `(2a+1)·(2b+1)`.
+        needed: u32,
+        /// Capacity of this grid type.
+        capacity: u32,
+    },
     /// The scene's frame could not be made.
     Scene(SceneError),
     /// The [`Heuristic::Detour`] sharpness is not in (0, [`DETOUR_LAMBDA_MAX`]].
@@ -78,6 +93,10 @@ impl fmt::Display for GridError {
             GridError::TooManyLivePoints { needed, capacity } => write!(
                 f,
                 "grid too large: {needed} live points, capacity {capacity}"
+            ),
+            GridError::TooManyOffsets { needed, capacity } => write!(
+                f,
+                "window too wide: {needed} offsets, capacity {capacity} (the move-mask width)"
             ),
             GridError::Scene(e) => write!(f, "{e}"),
             GridError::Lambda => write!(f, "detour sharpness must be in (0, {DETOUR_LAMBDA_MAX}]"),
@@ -100,31 +119,67 @@ pub struct GridStats {
     pub reachable: bool,
 }
 
-/// The layered grid with capacity for `P` points, `L` live points and `W` bitmap words.
+/// The layered grid with capacity for `P` points, `L` live points, `W` bitmap words, `S`
+/// offset-table slots and `B` mask bytes per live point (see the module docs).
 #[derive(Clone, Debug)]
-pub struct Grid<const P: usize, const L: usize, const W: usize> {
+pub struct Grid<
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize = SLOTS,
+    const B: usize = NARROW_MASK_BYTES,
+> {
     frame: Option<Frame>,
     heuristic: Heuristic,
     lambda: f64,
-    offsets: Offsets,
+    offsets: Offsets<S>,
     live_bits: [u32; W],
     live_rank: [u32; W],
-    masks: [[u8; 7]; L],
+    masks: [[u8; B]; L],
     eta: [u16; P],
     stats: GridStats,
     filter: FilterCounts,
     generation: u32,
 }
 
-impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
+/// Mask bytes per live point of the narrow grid: 56 offsets.
+pub const NARROW_MASK_BYTES: usize = 7;
+
+/// Mask words of a wide grid's decision: [`WIDE_SLOTS`] bits.
+pub const WIDE_WORDS: usize = WIDE_SLOTS / 64;
+
+impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>
+    Grid<P, L, W, S, B>
+{
     const CAPACITY_OK: () = assert!(
         W * 32 >= P && P > 0 && P <= u32::MAX as usize && L <= u32::MAX as usize,
         "Grid<P, L, W> needs W >= ceil(P / 32)"
     );
+    const WINDOW_OK: () = assert!(
+        (S == SLOTS && B == NARROW_MASK_BYTES) || (S == WIDE_SLOTS && B > 8 && B <= 32),
+        "Grid needs S = 64, B = 7 (narrow) or S = 256, B in 9..=32 (wide)"
+    );
+
+    /// Whether this is the narrow grid type (the firmware's): its code paths are the ones
+    /// tuned for the Cortex-M4.
+    pub const NARROW: bool = B == NARROW_MASK_BYTES;
+
+    /// Most window offsets this grid type holds.
+    pub const MAX_OFFSETS: usize = if Self::NARROW {
+        MAX_OFFSETS
+    } else {
+        let bits = 8 * B;
+        if bits < WIDE_SLOTS {
+            bits
+        } else {
+            WIDE_SLOTS - 1
+        }
+    };
 
     /// An empty grid; `const` so it can be a `static`.
     pub const fn new() -> Self {
         let () = Self::CAPACITY_OK;
+        let () = Self::WINDOW_OK;
         Grid {
             frame: None,
             heuristic: Heuristic::Ratio,
@@ -132,7 +187,7 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
             offsets: Offsets::new(),
             live_bits: [0; W],
             live_rank: [0; W],
-            masks: [[0; 7]; L],
+            masks: [[0; B]; L],
             eta: [0; P],
             stats: GridStats {
                 points: 0,
@@ -204,7 +259,7 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
 
     /// The per-offset tables.
     #[inline]
-    pub fn offsets(&self) -> &Offsets {
+    pub fn offsets(&self) -> &Offsets<S> {
         &self.offsets
     }
 
@@ -249,11 +304,26 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
     }
 
     /// Feasible moves from live point `g`: bit `o` set when offset `o` is valid and lands on
-    /// a live point. 0 for points that are not live and for the goal.
+    /// a live point. 0 for points that are not live and for the goal. On a wide grid, the
+    /// first 64 offsets only: [`Grid::mask_words`] has them all.
     #[inline]
     pub fn mask(&self, g: u32) -> u64 {
+        if Self::NARROW {
+            self.narrow_mask(g)
+        } else {
+            self.mask_words(g)[0]
+        }
+    }
+
+    /// [`Grid::mask`] of a narrow grid: its 7 mask bytes.
+    #[inline]
+    fn narrow_mask(&self, g: u32) -> u64 {
         let Some(r) = self.rank(g) else { return 0 };
-        match self.masks.get(r as usize) {
+        match self
+            .masks
+            .get(r as usize)
+            .and_then(|b| b.first_chunk::<7>())
+        {
             // Two overlapping 32-bit words (bytes 0-3 and 3-6): two loads on a 32-bit core.
             Some(b) => {
                 let lo = u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
@@ -261,6 +331,55 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
                 u64::from(lo) | u64::from(hi) << 32
             }
             None => 0,
+        }
+    }
+
+    /// Feasible moves from live point `g`, every offset: bit `o % 64` of word `o / 64` (on a
+    /// narrow grid, word 0 is [`Grid::mask`] and the rest are 0).
+    #[inline]
+    pub fn mask_words(&self, g: u32) -> [u64; WIDE_WORDS] {
+        let mut out = [0u64; WIDE_WORDS];
+        if Self::NARROW {
+            out[0] = self.narrow_mask(g);
+            return out;
+        }
+        let Some(b) = self.rank(g).and_then(|r| self.masks.get(r as usize)) else {
+            return out;
+        };
+        for (w, chunk) in out.iter_mut().zip(b.chunks(8)) {
+            let mut bytes = [0u8; 8];
+            bytes.iter_mut().zip(chunk).for_each(|(d, s)| *d = *s);
+            *w = u64::from_le_bytes(bytes);
+        }
+        out
+    }
+
+    /// Whether offset `o` is a feasible move from `g` (see [`Grid::mask_words`]).
+    #[inline]
+    pub fn has_move(&self, g: u32, o: usize) -> bool {
+        if Self::NARROW {
+            return o < 64 && self.mask(g) & (1u64 << (o & 63)) != 0;
+        }
+        self.mask_words(g)
+            .get(o / 64)
+            .is_some_and(|w| w >> (o % 64) & 1 == 1)
+    }
+
+    /// Calls `f` for every feasible move from `g`, lowest offset first.
+    #[inline]
+    pub fn for_each_move(&self, g: u32, mut f: impl FnMut(usize)) {
+        let mut bits = |base: usize, mut m: u64| {
+            while m != 0 {
+                f(base + m.trailing_zeros() as usize);
+                m &= m - 1;
+            }
+        };
+        if Self::NARROW {
+            bits(0, self.narrow_mask(g));
+            return;
+        }
+        for (w, word) in self.mask_words(g).into_iter().enumerate() {
+            bits(64 * w, word);
         }
     }
 
@@ -292,7 +411,9 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
     }
 }
 
-impl<const P: usize, const L: usize, const W: usize> Default for Grid<P, L, W> {
+impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize> Default
+    for Grid<P, L, W, S, B>
+{
     fn default() -> Self {
         Self::new()
     }

@@ -9,27 +9,32 @@
 use crate::frame::Frame;
 use crate::params::MAX_OFFSETS;
 
-/// Table slots per offset table: 64, so that an offset taken from a mask bit (`o & 63`) is
-/// provably in bounds and the hot loop carries no bounds checks.
-pub(crate) const SLOTS: usize = 64;
+/// Table slots per offset table of a narrow grid: 64, so that an offset taken from a mask
+/// bit (`o & 63`) is provably in bounds and the hot loop carries no bounds checks.
+pub const SLOTS: usize = 64;
+
+/// Table slots of a wide grid's offsets ([`Offsets<WIDE_SLOTS>`]): a path stores each move
+/// as a byte, so no window may have more offsets than a byte numbers.
+pub const WIDE_SLOTS: usize = 256;
 
 /// Fractional bits of fixed-point lengths: a length `L` is stored as `L / d_max · 2^32`.
 pub const LENGTH_FRAC_BITS: u32 = 32;
 
-/// Per-offset tables of one grid.
+/// Per-offset tables of one grid, `S` slots each (a power of two from 64 to
+/// [`WIDE_SLOTS`]; 64 by default, the narrow grid's).
 #[derive(Clone, Copy, Debug)]
-pub struct Offsets {
+pub struct Offsets<const S: usize = SLOTS> {
     count: u8,
-    dj: [i8; SLOTS],
-    dk: [i8; SLOTS],
-    delta: [i32; SLOTS],
-    exact: [f64; SLOTS],
-    single: [f32; SLOTS],
-    fixed: [u64; SLOTS],
-    inv_len: [u16; SLOTS],
-    len_ratio: [u16; SLOTS],
-    detour: [u16; SLOTS],
-    rel: [u8; SLOTS],
+    dj: [i8; S],
+    dk: [i8; S],
+    delta: [i32; S],
+    exact: [f64; S],
+    single: [f32; S],
+    fixed: [u64; S],
+    inv_len: [u16; S],
+    len_ratio: [u16; S],
+    detour: [u16; S],
+    rel: [u8; S],
     rel_ok: bool,
     d_max: f64,
 }
@@ -37,28 +42,38 @@ pub struct Offsets {
 /// Points a decision's window slice spans: see [`Offsets::window`].
 pub(crate) const WINDOW_SPAN: usize = 256;
 
-impl Offsets {
+impl<const S: usize> Offsets<S> {
+    const SLOTS_OK: () = assert!(
+        S.is_power_of_two() && S >= SLOTS && S <= WIDE_SLOTS,
+        "Offsets<S> needs S a power of two in 64..=256"
+    );
+
     /// All-zero tables (no offsets): the state before a grid is built.
     pub const fn new() -> Self {
+        let () = Self::SLOTS_OK;
         Offsets {
             count: 0,
-            dj: [0; SLOTS],
-            dk: [0; SLOTS],
-            delta: [0; SLOTS],
-            exact: [0.0; SLOTS],
-            single: [0.0; SLOTS],
-            fixed: [0; SLOTS],
-            inv_len: [0; SLOTS],
-            len_ratio: [0; SLOTS],
-            detour: [0; SLOTS],
-            rel: [0; SLOTS],
+            dj: [0; S],
+            dk: [0; S],
+            delta: [0; S],
+            exact: [0.0; S],
+            single: [0.0; S],
+            fixed: [0; S],
+            inv_len: [0; S],
+            len_ratio: [0; S],
+            detour: [0; S],
+            rel: [0; S],
             rel_ok: false,
             // Zero, so that an unbuilt grid is all-zero bytes (it lands in .bss, not flash).
             d_max: 0.0,
         }
     }
 
-    /// Tables for `window` on `frame`. The scene guarantees `(2a+1)(2b+1) <= MAX_OFFSETS`.
+    /// Most offsets these tables hold: [`MAX_OFFSETS`] for the narrow grid (its 7-byte
+    /// mask), one less than the slots for a wide one (a byte counts them).
+    pub const CAPACITY: usize = if S == SLOTS { MAX_OFFSETS } else { S - 1 };
+
+    /// Tables for `window` on `frame`. The grid guarantees `(2a+1)(2b+1) <= CAPACITY`.
     #[cfg(test)]
     pub(crate) fn build(frame: &Frame, window: [u16; 2]) -> Self {
         let mut t = Offsets::new();
@@ -67,8 +82,8 @@ impl Offsets {
     }
 
     /// Tables for `window` on `frame`, built in place: the tables are 2 KB, which a
-    /// microcontroller's stack should not carry as a temporary. The scene guarantees
-    /// `(2a+1)(2b+1) <= MAX_OFFSETS`.
+    /// microcontroller's stack should not carry as a temporary. The grid guarantees
+    /// `(2a+1)(2b+1) <= CAPACITY`.
     pub(crate) fn rebuild(&mut self, frame: &Frame, window: [u16; 2]) {
         *self = Offsets::new();
         let t = self;
@@ -81,7 +96,7 @@ impl Offsets {
         t.d_max = 0.0;
         for dj in -wa..=wa {
             for dk in -wb..=wb {
-                if n >= MAX_OFFSETS {
+                if n >= Self::CAPACITY {
                     break;
                 }
                 let (a, b) = (f64::from(dj) * h[1], f64::from(dk) * h[2]);
@@ -130,7 +145,8 @@ impl Offsets {
     /// bounds check per candidate. `None` for wider windows.
     #[inline]
     pub(crate) fn window(&self) -> Option<(i32, &[u8; SLOTS])> {
-        self.rel_ok.then_some((self.delta(0), &self.rel))
+        let rel = self.rel.first_chunk::<SLOTS>().filter(|_| S == SLOTS)?;
+        self.rel_ok.then_some((self.delta(0), rel))
     }
 
     /// Number of offsets in the window.
@@ -143,46 +159,46 @@ impl Offsets {
     #[inline]
     pub fn step(&self, o: usize) -> (i32, i32) {
         (
-            i32::from(self.dj.get(o & (SLOTS - 1)).copied().unwrap_or(0)),
-            i32::from(self.dk.get(o & (SLOTS - 1)).copied().unwrap_or(0)),
+            i32::from(self.dj.get(o & (S - 1)).copied().unwrap_or(0)),
+            i32::from(self.dk.get(o & (S - 1)).copied().unwrap_or(0)),
         )
     }
 
     /// Dense-index difference of offset `o` (next plane included).
     #[inline]
     pub fn delta(&self, o: usize) -> i32 {
-        self.delta.get(o & (SLOTS - 1)).copied().unwrap_or(0)
+        self.delta.get(o & (S - 1)).copied().unwrap_or(0)
     }
 
     /// Exact move length of offset `o`.
     #[inline]
     pub fn exact(&self, o: usize) -> f64 {
-        self.exact.get(o & (SLOTS - 1)).copied().unwrap_or(0.0)
+        self.exact.get(o & (S - 1)).copied().unwrap_or(0.0)
     }
 
     /// Move length of offset `o` in `f32` (the reference kernel).
     #[inline]
     pub fn single(&self, o: usize) -> f32 {
-        self.single.get(o & (SLOTS - 1)).copied().unwrap_or(0.0)
+        self.single.get(o & (S - 1)).copied().unwrap_or(0.0)
     }
 
     /// Move length of offset `o` in fixed point: `D(o)/D_max` with [`LENGTH_FRAC_BITS`]
     /// fractional bits, so at most 2^32 (the colony's length sums rely on it).
     #[inline]
     pub fn fixed(&self, o: usize) -> u64 {
-        self.fixed.get(o & (SLOTS - 1)).copied().unwrap_or(0)
+        self.fixed.get(o & (S - 1)).copied().unwrap_or(0)
     }
 
     /// `d_min / D(o)` in Q16 (at most 65535): the distance part of η = S / (D·Q).
     #[inline]
     pub fn inv_len(&self, o: usize) -> u16 {
-        self.inv_len.get(o & (SLOTS - 1)).copied().unwrap_or(0)
+        self.inv_len.get(o & (S - 1)).copied().unwrap_or(0)
     }
 
     /// `D(o) / d_max` in Q16: the distance part of the paper's literal H = D·S·Q.
     #[inline]
     pub fn len_ratio(&self, o: usize) -> u16 {
-        self.len_ratio.get(o & (SLOTS - 1)).copied().unwrap_or(0)
+        self.len_ratio.get(o & (S - 1)).copied().unwrap_or(0)
     }
 
     /// Fills the [`Offsets::detour`] table for sharpness `lambda` (e-folds per plane step
@@ -202,31 +218,32 @@ impl Offsets {
     /// `e^(−λ·D/h0)`. 0 on other grids.
     #[inline]
     pub fn detour(&self, o: usize) -> u16 {
-        self.detour.get(o & (SLOTS - 1)).copied().unwrap_or(0)
+        self.detour.get(o & (S - 1)).copied().unwrap_or(0)
     }
 
     /// The whole [`Offsets::delta`] table: the colony's candidate loop indexes it with a
     /// mask bit (`o & 63`), so it needs no per-call accessor.
     #[inline]
     pub(crate) fn delta_table(&self) -> &[i32; SLOTS] {
-        &self.delta
+        self.delta.first_chunk().unwrap_or(&[0; SLOTS])
     }
 
     /// The distance factor table of a heuristic: [`Offsets::len_ratio`] for the literal
     /// product, [`Offsets::inv_len`] otherwise.
     #[inline]
     pub(crate) fn factor_table(&self, literal: bool) -> &[u16; SLOTS] {
-        if literal {
+        let t = if literal {
             &self.len_ratio
         } else {
             &self.inv_len
-        }
+        };
+        t.first_chunk().unwrap_or(&[0; SLOTS])
     }
 
     /// The whole [`Offsets::detour`] table.
     #[inline]
     pub(crate) fn detour_table(&self) -> &[u16; SLOTS] {
-        &self.detour
+        self.detour.first_chunk().unwrap_or(&[0; SLOTS])
     }
 
     /// Converts a fixed-point length back to world units.
@@ -248,7 +265,7 @@ impl Offsets {
     }
 }
 
-impl Default for Offsets {
+impl<const S: usize> Default for Offsets<S> {
     fn default() -> Self {
         Self::new()
     }

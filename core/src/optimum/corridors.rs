@@ -31,8 +31,9 @@ pub struct Corridors<const L: usize> {
 
 /// Both sweeps of one grid: through-lengths, paths through points, corridors.
 #[derive(Clone, Copy, Debug)]
-pub struct Swept<'a, const P: usize, const L: usize, const W: usize> {
-    grid: &'a Grid<P, L, W>,
+pub struct Swept<'a, const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>
+{
+    grid: &'a Grid<P, L, W, S, B>,
     to_goal: &'a GridOptimum<L>,
     fw: &'a Corridors<L>,
     optimum: f64,
@@ -78,11 +79,11 @@ impl<const L: usize> Corridors<L> {
     }
 
     /// The backward sweep into `dp` and the forward sweep into `self`.
-    pub fn sweep<'a, const P: usize, const W: usize>(
+    pub fn sweep<'a, const P: usize, const W: usize, const S: usize, const B: usize>(
         &'a mut self,
         dp: &'a mut GridOptimum<L>,
-        grid: &'a Grid<P, L, W>,
-    ) -> Result<Swept<'a, P, L, W>, OptimumError> {
+        grid: &'a Grid<P, L, W, S, B>,
+    ) -> Result<Swept<'a, P, L, W, S, B>, OptimumError> {
         let frame = *grid.frame().ok_or(OptimumError::GridNotBuilt)?;
         dp.sweep(grid, &frame);
         // Only the live points' entries (ranks below the live count): a host-sized scratch
@@ -116,7 +117,11 @@ impl<const L: usize> Corridors<L> {
 
     /// Forward relaxation of every move out of live `g` (strictly shorter wins, so ties keep
     /// the lowest source index, then the lowest offset).
-    fn relax_from<const P: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>, g: u32) {
+    fn relax_from<const P: usize, const W: usize, const S: usize, const B: usize>(
+        &mut self,
+        grid: &Grid<P, L, W, S, B>,
+        g: u32,
+    ) {
         let Some(r) = grid.rank(g) else { return };
         let here = self
             .from_start
@@ -126,12 +131,9 @@ impl<const L: usize> Corridors<L> {
         if !here.is_finite() {
             return;
         }
-        let mut m = grid.mask(g);
-        while m != 0 {
-            let o = m.trailing_zeros() as usize;
-            m &= m - 1;
+        grid.for_each_move(g, |o| {
             let Some(rt) = grid.rank(grid.target(g, o)) else {
-                continue;
+                return;
             };
             let c = here + grid.offsets().exact(o);
             if let (Some(f), Some(p)) = (
@@ -143,7 +145,7 @@ impl<const L: usize> Corridors<L> {
                     *p = o as u8;
                 }
             }
-        }
+        });
     }
 }
 
@@ -153,7 +155,9 @@ impl<const L: usize> Default for Corridors<L> {
     }
 }
 
-impl<const P: usize, const L: usize, const W: usize> Swept<'_, P, L, W> {
+impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>
+    Swept<'_, P, L, W, S, B>
+{
     /// The grid optimum's length.
     pub fn optimum(&self) -> f64 {
         self.optimum
@@ -300,8 +304,14 @@ impl<const P: usize, const L: usize, const W: usize> Swept<'_, P, L, W> {
 
 /// The largest cross-section Chebyshev distance, in cells, between two move sequences'
 /// points on the same plane.
-fn farthest_apart<const P: usize, const L: usize, const W: usize>(
-    grid: &Grid<P, L, W>,
+fn farthest_apart<
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+>(
+    grid: &Grid<P, L, W, S, B>,
     a: &[u8],
     b: &[u8],
 ) -> u32 {

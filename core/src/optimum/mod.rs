@@ -72,9 +72,9 @@ impl<const L: usize> GridOptimum<L> {
     }
 
     /// The shortest valid path of `grid` (ties: the lowest offset at each point).
-    pub fn solve<const P: usize, const W: usize, const M: usize>(
+    pub fn solve<const P: usize, const W: usize, const S: usize, const B: usize, const M: usize>(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
     ) -> Result<GridPath<M>, OptimumError> {
         let frame = *grid.frame().ok_or(OptimumError::GridNotBuilt)?;
         let planes = frame.dims()[0];
@@ -95,7 +95,11 @@ impl<const L: usize> GridOptimum<L> {
     }
 
     /// The backward sweep: the cost to the goal and the best move of every live point.
-    fn sweep<const P: usize, const W: usize>(&mut self, grid: &Grid<P, L, W>, frame: &Frame) {
+    fn sweep<const P: usize, const W: usize, const S: usize, const B: usize>(
+        &mut self,
+        grid: &Grid<P, L, W, S, B>,
+        frame: &Frame,
+    ) {
         let goal = grid.goal();
         for i in (0..frame.dims()[0]).rev() {
             for g in frame.plane_range(i) {
@@ -118,20 +122,21 @@ impl<const L: usize> GridOptimum<L> {
 
     /// Cheapest feasible move from live `g` (strictly smaller wins, so ties keep the lowest
     /// offset). Infinite cost when the point has no move, which a live point never has.
-    fn best_move<const P: usize, const W: usize>(&self, grid: &Grid<P, L, W>, g: u32) -> (f64, u8) {
+    fn best_move<const P: usize, const W: usize, const S: usize, const B: usize>(
+        &self,
+        grid: &Grid<P, L, W, S, B>,
+        g: u32,
+    ) -> (f64, u8) {
         let mut best = (f64::INFINITY, 0u8);
-        let mut m = grid.mask(g);
-        while m != 0 {
-            let o = m.trailing_zeros() as usize;
-            m &= m - 1;
+        grid.for_each_move(g, |o| {
             let t = grid.target(g, o);
-            let Some(rt) = grid.rank(t) else { continue };
+            let Some(rt) = grid.rank(t) else { return };
             let c = grid.offsets().exact(o)
                 + self.cost.get(rt as usize).copied().unwrap_or(f64::INFINITY);
             if c < best.0 {
                 best = (c, o as u8);
             }
-        }
+        });
         best
     }
 }
@@ -200,9 +205,9 @@ mod tests {
         let g = open_scene([0., 0., 0.], [6., 0., 0.]);
         let mut dp = Box::new(SmallOptimum::new());
         assert_eq!(
-            dp.solve::<_, _, 6>(&g).err(),
+            dp.solve::<_, _, _, _, 6>(&g).err(),
             Some(OptimumError::PathTooLong)
         );
-        assert!(dp.solve::<_, _, 7>(&g).is_ok());
+        assert!(dp.solve::<_, _, _, _, 7>(&g).is_ok());
     }
 }

@@ -11,6 +11,6 @@ mod planner;
 mod scene_params;
 
 pub use choice::Choice;
-pub use limits::{MAX_OBSTACLES, MAX_OFFSETS, MIN_SPACING_TOLERANCES};
+pub use limits::{MAX_OBSTACLES, MAX_OFFSETS, MAX_WINDOW_OFFSETS, MIN_SPACING_TOLERANCES};
 pub use planner::{Algorithm, Heuristic, KernelKind, Objective, Preset};
 pub use scene_params::{MainAxis, SceneParams};

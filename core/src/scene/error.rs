@@ -2,7 +2,7 @@
 
 use crate::frame::FrameError;
 use crate::geometry::HullError;
-use crate::params::{MAX_OBSTACLES, MAX_OFFSETS};
+use crate::params::{MAX_OBSTACLES, MAX_WINDOW_OFFSETS};
 use core::fmt;
 
 /// Which scene field an error is about; lets a file loader point at the right line.
@@ -59,7 +59,7 @@ pub enum SceneError {
     BadSpacing,
     /// A window component is zero: every component must allow at least one step.
     EmptyWindow,
-    /// The window has more offsets than a move mask holds ([`MAX_OFFSETS`]).
+    /// The window has more offsets than a path can number ([`MAX_WINDOW_OFFSETS`]).
     WindowTooLarge,
     /// Clearance is negative.
     NegativeClearance,
@@ -128,7 +128,7 @@ impl fmt::Display for SceneError {
             EmptyWindow => write!(f, "grid.window: the window is empty (a component is 0)"),
             WindowTooLarge => write!(
                 f,
-                "grid.window: (2a+1)*(2b+1) must be at most {MAX_OFFSETS} offsets (the move-mask width)"
+                "grid.window: (2a+1)*(2b+1) must be at most {MAX_WINDOW_OFFSETS} offsets (a byte per move)"
             ),
             NegativeClearance => write!(f, "grid.clearance: must not be negative"),
             StartOutOfBounds => write!(f, "grid.start: outside the world bounds"),

@@ -3,9 +3,9 @@
 
 use super::{Scene, SceneError, SceneField};
 use crate::geometry::{Aabb, MAX_COORDINATE, in_range3, is_finite3, vec3};
-use crate::params::{MAX_OFFSETS, MIN_SPACING_TOLERANCES, SceneParams};
+use crate::params::{MAX_WINDOW_OFFSETS, MIN_SPACING_TOLERANCES, SceneParams};
 
-/// Every number finite and in range, the window within [`MAX_OFFSETS`].
+/// Every number finite and in range, the window within [`MAX_WINDOW_OFFSETS`].
 pub(super) fn check_numbers(p: &SceneParams) -> Result<(), SceneError> {
     use SceneError::*;
     if !is_finite3(&p.bounds_min) || !is_finite3(&p.bounds_max) {
@@ -53,7 +53,7 @@ pub(super) fn check_numbers(p: &SceneParams) -> Result<(), SceneError> {
     // In u64: (2·65535 + 1)² does not fit u32, and a wrapped product could pass the check
     // (window [30875, 34776] wraps to 7 offsets).
     let offsets = (2 * u64::from(p.window[0]) + 1) * (2 * u64::from(p.window[1]) + 1);
-    if offsets > MAX_OFFSETS as u64 {
+    if offsets > MAX_WINDOW_OFFSETS as u64 {
         return Err(WindowTooLarge);
     }
     if p.clearance < 0.0 {

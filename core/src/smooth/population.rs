@@ -14,8 +14,15 @@ use heapless::Vec;
 
 /// World points of a move sequence walked from the grid's start (no feasibility check:
 /// [`smooth`] checks the geometry itself and refuses an invalid path).
-pub fn world_points<const P: usize, const L: usize, const W: usize, const N: usize>(
-    grid: &Grid<P, L, W>,
+pub fn world_points<
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+    const N: usize,
+>(
+    grid: &Grid<P, L, W, S, B>,
     moves: &[u8],
 ) -> Result<Vec<[f64; 3], N>, SmoothError> {
     let mut out: Vec<[f64; 3], N> = Vec::new();
@@ -47,11 +54,13 @@ pub fn smooth_best_of<
     const P: usize,
     const L: usize,
     const W: usize,
+    const S: usize,
+    const B: usize,
     const N: usize,
     const K: usize,
 >(
     scene: &Scene<O, V, F>,
-    grid: &Grid<P, L, W>,
+    grid: &Grid<P, L, W, S, B>,
     candidates: impl Iterator<Item = &'m [u8]>,
     config: &SmoothConfig,
 ) -> Result<(Smoothed<N>, usize), SmoothError> {
@@ -74,7 +83,7 @@ pub fn smooth_best_of<
     let mut best: Option<(Smoothed<N>, usize)> = None;
     let mut first_err = SmoothError::TooFewPoints;
     for (rank, (_, moves)) in top.iter().enumerate() {
-        let pts = match world_points::<P, L, W, N>(grid, moves) {
+        let pts = match world_points::<P, L, W, S, B, N>(grid, moves) {
             Ok(p) => p,
             Err(e) => {
                 first_err = if rank == 0 { e } else { first_err };
@@ -113,11 +122,13 @@ pub fn smooth_screened<
     const P: usize,
     const L: usize,
     const W: usize,
+    const S: usize,
+    const B: usize,
     const N: usize,
     const K: usize,
 >(
     scene: &Scene<O, V, F>,
-    grid: &Grid<P, L, W>,
+    grid: &Grid<P, L, W, S, B>,
     candidates: impl Iterator<Item = &'m [u8]>,
     config: &SmoothConfig,
     screen: u8,
@@ -126,7 +137,8 @@ pub fn smooth_screened<
         rounds: screen.min(config.rounds),
         ..*config
     };
-    let (best, rank) = smooth_best_of::<O, V, F, P, L, W, N, K>(scene, grid, candidates, &quick)?;
+    let (best, rank) =
+        smooth_best_of::<O, V, F, P, L, W, S, B, N, K>(scene, grid, candidates, &quick)?;
     let rest = SmoothConfig {
         rounds: config.rounds.saturating_sub(quick.rounds),
         ..*config

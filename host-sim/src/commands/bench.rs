@@ -10,7 +10,9 @@ use crate::error::CliError;
 use crate::files::{self, Outputs};
 use crate::limits;
 use crate::output::{Finished, Report};
-use crate::planner::{Outcome, Prepared, Request, SmoothOutcome, config_for, run_smoothed};
+use crate::planner::{
+    LargePrepared, Outcome, Prepared, Request, SmoothOutcome, config_for, needs_large, run_smoothed,
+};
 use crate::scene_file::SceneFile;
 use crate::stats::Summary;
 use crate::table::{Column, Format, Table};
@@ -171,16 +173,27 @@ pub fn run(a: &BenchArgs) -> Result<Finished<BenchReport>, CliError> {
     let mut file = SceneFile::load(&a.scene)?;
     a.colony.apply(&mut file);
     let heuristic = a.colony.heuristic_for(&file);
-    let p = Prepared::new(file, heuristic)?;
+    if needs_large(&file) {
+        bench_on(a, &LargePrepared::of(file, heuristic)?)
+    } else {
+        bench_on(a, &Prepared::new(file, heuristic)?)
+    }
+}
+
+/// `bench` on a prepared scene, whichever grid type holds it.
+fn bench_on<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>(
+    a: &BenchArgs,
+    p: &Prepared<P, L, W, S, B>,
+) -> Result<Finished<BenchReport>, CliError> {
     let configs = [Algorithm::Improved, Algorithm::Classic].map(|m| config_for(&p.file, m));
-    limits::check_colony_work(&p, &configs, a.runs, "--runs")?;
-    let (optimal, optimal_smoothed) = timed_optimum(&p)?;
+    limits::check_colony_work(p, &configs, a.runs, "--runs")?;
+    let (optimal, optimal_smoothed) = timed_optimum(p)?;
     let bar = a.common.mode().progress(2 * a.runs, "runs");
     let mut grid = Vec::new();
     let mut smoothed = Vec::new();
     let mut convergence = Vec::new();
     for method in [Algorithm::Improved, Algorithm::Classic] {
-        let figures = batch(&p, method, a, &bar)?;
+        let figures = batch(p, method, a, &bar)?;
         let runs: Vec<(f64, f64)> = figures.iter().map(|f| (f.length, f.millis)).collect();
         let no_runs = || CliError::internal("no runs");
         grid.push(Summary::of(&runs, optimal.length).ok_or_else(no_runs)?);
@@ -334,7 +347,9 @@ impl Report for BenchReport {
 
 /// The optimum and its smoothed path, each timed over a few repetitions (both are fast
 /// and deterministic).
-fn timed_optimum(p: &Prepared) -> Result<(Outcome, SmoothOutcome), CliError> {
+fn timed_optimum<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>(
+    p: &Prepared<P, L, W, S, B>,
+) -> Result<(Outcome, SmoothOutcome), CliError> {
     let req = Request {
         method: Algorithm::Optimal,
         config: p.file.improved,
@@ -350,8 +365,8 @@ fn timed_optimum(p: &Prepared) -> Result<(Outcome, SmoothOutcome), CliError> {
     Ok((best, smooth))
 }
 
-fn batch(
-    p: &Prepared,
+fn batch<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>(
+    p: &Prepared<P, L, W, S, B>,
     method: Algorithm,
     a: &BenchArgs,
     bar: &ProgressBar,

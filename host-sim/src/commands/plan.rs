@@ -6,7 +6,10 @@ use crate::choice::parser;
 use crate::cli::CommonFlags;
 use crate::error::CliError;
 use crate::output::{Finished, Report};
-use crate::planner::{Prepared, Request, config_for, path_is_valid, run as run_plan, run_smoothed};
+use crate::planner::{
+    LargePrepared, Outcome, Prepared, Request, config_for, needs_large, path_is_valid,
+    run as run_plan, run_smoothed,
+};
 use crate::scene_file::SceneFile;
 use serde::Serialize;
 use spacearm_core::params::{Algorithm, Objective};
@@ -115,7 +118,30 @@ pub fn run(a: &PlanArgs) -> Result<Finished<PlanReport>, CliError> {
     a.colony.apply(&mut file);
     let seed = a.seed.unwrap_or(file.seed);
     let heuristic = a.colony.heuristic_for(&file);
+    if needs_large(&file) {
+        let prepared = LargePrepared::of(file, heuristic)?;
+        return plan_on(a, &prepared, seed, |_, _| {
+            Err(CliError::input(
+                "--objective arm: the arm planner takes windows of up to 56 offsets and grids of \
+                 up to 65,536 points (use --objective length)",
+            ))
+        });
+    }
     let prepared = Prepared::new(file, heuristic)?;
+    plan_on(a, &prepared, seed, |p, req| {
+        let model = crate::model_file::load_model(a.model.as_deref()).map_err(CliError::input)?;
+        crate::armplan::report::plan_with_report(p, req, &model)
+    })
+}
+
+/// `plan` on a prepared scene, whichever grid type holds it; `arm` plans the arm objective
+/// (only on the narrow grid).
+fn plan_on<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>(
+    a: &PlanArgs,
+    prepared: &Prepared<P, L, W, S, B>,
+    seed: u64,
+    arm_plan: impl FnOnce(&Prepared<P, L, W, S, B>, &Request) -> Result<(Outcome, ArmKeys), CliError>,
+) -> Result<Finished<PlanReport>, CliError> {
     let req = Request {
         method: a.algorithm,
         config: config_for(&prepared.file, a.algorithm),
@@ -132,15 +158,14 @@ pub fn run(a: &PlanArgs) -> Result<Finished<PlanReport>, CliError> {
     }
     let mut arm = None;
     let (out, smoothed) = if objective == Objective::Arm {
-        let model = crate::model_file::load_model(a.model.as_deref()).map_err(CliError::input)?;
-        let (o, k) = crate::armplan::report::plan_with_report(&prepared, &req, &model)?;
+        let (o, k) = arm_plan(prepared, &req)?;
         arm = Some(k);
         (o, None)
     } else if a.smooth {
-        let (o, s) = run_smoothed(&prepared, &req)?;
+        let (o, s) = run_smoothed(prepared, &req)?;
         (o, Some(s))
     } else {
-        (run_plan(&prepared, &req)?, None)
+        (run_plan(prepared, &req)?, None)
     };
     let is_colony = a.algorithm != Algorithm::Optimal;
     let detail = match a.algorithm {
@@ -157,7 +182,7 @@ pub fn run(a: &PlanArgs) -> Result<Finished<PlanReport>, CliError> {
         scene: prepared.file.name.clone(),
         algorithm: a.algorithm.name(),
         seed,
-        valid: path_is_valid(&prepared, &out),
+        valid: path_is_valid(prepared, &out),
         length: out.length,
         best_iteration: out.best_iteration,
         hash: out.hash_hex(),

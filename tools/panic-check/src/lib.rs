@@ -148,7 +148,7 @@ pub fn planner(input: &PlannerInput, state: &mut PlannerState) -> PlannerOutput 
 
     match state
         .optimum
-        .solve::<_, _, { spacearm_core::reference::SMALL_MOVES + 1 }>(grid)
+        .solve::<_, _, _, _, { spacearm_core::reference::SMALL_MOVES + 1 }>(grid)
     {
         Ok(path) => {
             let path: SmallPath = path;
@@ -174,7 +174,7 @@ pub fn planner(input: &PlannerInput, state: &mut PlannerState) -> PlannerOutput 
             }
             if let Some(p) = state
                 .fixed
-                .best_path::<{ spacearm_core::reference::SMALL_MOVES + 1 }, _, _>(grid)
+                .best_path::<{ spacearm_core::reference::SMALL_MOVES + 1 }, _, _, _, _>(grid)
             {
                 out.improved_hash = p.hash(grid);
             }
@@ -198,7 +198,7 @@ pub fn planner(input: &PlannerInput, state: &mut PlannerState) -> PlannerOutput 
             }
             if let Some(p) = state
                 .float
-                .best_path::<{ spacearm_core::reference::SMALL_MOVES + 1 }, _, _>(grid)
+                .best_path::<{ spacearm_core::reference::SMALL_MOVES + 1 }, _, _, _, _>(grid)
             {
                 out.classic_hash = p.hash(grid);
             }

@@ -23,7 +23,11 @@ impl Kernel for Fixed {
     #[cfg(feature = "reference-walk")]
     type Plain = crate::colony::PlainFixed;
 
-    fn prepare(cfg: &ColonyConfig, lower_bound: f64, offsets: &Offsets) -> Self::Consts {
+    fn prepare<const S: usize>(
+        cfg: &ColonyConfig,
+        lower_bound: f64,
+        offsets: &Offsets<S>,
+    ) -> Self::Consts {
         let lb = offsets.world_to_fixed(lower_bound);
         match cfg.algorithm {
             // Improved (validation keeps `Optimal` from ever starting a colony).
@@ -107,7 +111,7 @@ impl Kernel for Fixed {
     }
 
     #[inline(always)]
-    fn move_len(offsets: &Offsets, o: usize) -> u64 {
+    fn move_len<const S: usize>(offsets: &Offsets<S>, o: usize) -> u64 {
         offsets.fixed(o)
     }
 
@@ -118,7 +122,7 @@ impl Kernel for Fixed {
         a.wrapping_add(b)
     }
 
-    fn world_len(offsets: &Offsets, len: f64) -> u64 {
+    fn world_len<const S: usize>(offsets: &Offsets<S>, len: f64) -> u64 {
         offsets.world_to_fixed(len)
     }
 

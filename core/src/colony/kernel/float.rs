@@ -21,7 +21,11 @@ impl Kernel for Float {
     #[cfg(feature = "reference-walk")]
     type Plain = crate::colony::PlainFloat;
 
-    fn prepare(cfg: &ColonyConfig, lower_bound: f64, _offsets: &Offsets) -> Self::Consts {
+    fn prepare<const S: usize>(
+        cfg: &ColonyConfig,
+        lower_bound: f64,
+        _offsets: &Offsets<S>,
+    ) -> Self::Consts {
         match cfg.algorithm {
             // Improved (validation keeps `Optimal` from ever starting a colony).
             Algorithm::Improved | Algorithm::Optimal => {
@@ -102,7 +106,7 @@ impl Kernel for Float {
     }
 
     #[inline(always)]
-    fn move_len(offsets: &Offsets, o: usize) -> f32 {
+    fn move_len<const S: usize>(offsets: &Offsets<S>, o: usize) -> f32 {
         offsets.single(o)
     }
 
@@ -111,7 +115,7 @@ impl Kernel for Float {
         a + b
     }
 
-    fn world_len(_offsets: &Offsets, len: f64) -> f32 {
+    fn world_len<const S: usize>(_offsets: &Offsets<S>, len: f64) -> f32 {
         len as f32
     }
 

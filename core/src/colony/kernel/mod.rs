@@ -85,7 +85,11 @@ pub trait Kernel {
     type Plain: super::PlainArithmetic<Tau = Self::Tau>;
 
     /// Prepares the constants; `lower_bound` is the straight-line length |SG|.
-    fn prepare(cfg: &ColonyConfig, lower_bound: f64, offsets: &Offsets) -> Self::Consts;
+    fn prepare<const S: usize>(
+        cfg: &ColonyConfig,
+        lower_bound: f64,
+        offsets: &Offsets<S>,
+    ) -> Self::Consts;
     /// τ0.
     fn tau0(c: &Self::Consts) -> Self::Tau;
     /// Improved weight τ·η·f (α = β = 1), `eta` and `factor` in Q16 ([`Fixed`]:
@@ -107,13 +111,13 @@ pub trait Kernel {
     /// A uniform draw in `[0, sum)`.
     fn draw<R: Rng>(sum: Self::Sum, rng: &mut R) -> Self::Sum;
     /// Length of offset `o`.
-    fn move_len(offsets: &Offsets, o: usize) -> Self::Length;
+    fn move_len<const S: usize>(offsets: &Offsets<S>, o: usize) -> Self::Length;
     /// Length sum.
     fn len_add(a: Self::Length, b: Self::Length) -> Self::Length;
     /// A world length (scene units, `>= 0`) in this kernel's length units: a timed ant's
     /// fitness, and the arm objective's extra score ([`super::ArmCosts`]) added to a walk's
     /// length.
-    fn world_len(offsets: &Offsets, len: f64) -> Self::Length;
+    fn world_len<const S: usize>(offsets: &Offsets<S>, len: f64) -> Self::Length;
     /// Local update τ ← max((1 − ς)·τ, τmin).
     fn local_update(c: &Self::Consts, tau: Self::Tau) -> Self::Tau;
     /// Δτ = numerator / length (global target K / L_best, or an ant's Q / L_k).

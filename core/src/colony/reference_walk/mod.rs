@@ -161,8 +161,8 @@ impl Census {
 }
 
 /// What every decision of one run needs besides the point.
-struct Rules<'g, const P: usize, const L: usize, const W: usize> {
-    grid: &'g Grid<P, L, W>,
+struct Rules<'g, const P: usize, const L: usize, const W: usize, const S: usize, const B: usize> {
+    grid: &'g Grid<P, L, W, S, B>,
     weighing: Weighing,
     improved: bool,
     /// round(q0·2^32): greedy when the decision's `u32` is below it.
@@ -171,7 +171,9 @@ struct Rules<'g, const P: usize, const L: usize, const W: usize> {
     literal: bool,
 }
 
-impl<const P: usize, const L: usize, const W: usize> Rules<'_, P, L, W> {
+impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>
+    Rules<'_, P, L, W, S, B>
+{
     /// Whether the fast walk reads the candidates of a decision at `here` through its window
     /// slice of `points` points of τ and η (`targets.rs`): a rule that uses one, a window
     /// narrow enough, and the slice inside the tables.
@@ -192,9 +194,9 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     /// [`Colony::step`] with every ant's decisions made by the plain reference of this module
     /// instead of the fast walk; the same random draws, so a run of `reference_step`s equals a
     /// run of `step`s exactly when every decision agrees.
-    pub fn reference_step<const L: usize, const W: usize>(
+    pub fn reference_step<const L: usize, const W: usize, const S: usize, const B: usize>(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
     ) -> Result<Progress, ColonyError> {
         self.reference = true;
         let result = self.step(grid);
@@ -203,9 +205,15 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// All ants of one iteration, by the reference (called by `step` under `reference`).
-    pub(super) fn reference_walk_all<R: Rng, const L: usize, const W: usize>(
+    pub(super) fn reference_walk_all<
+        R: Rng,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &mut self,
-        grid: &Grid<P, L, W>,
+        grid: &Grid<P, L, W, S, B>,
         rng: &mut R,
     ) -> Result<(), ColonyError> {
         let rules = Rules {
@@ -242,9 +250,15 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
 
     /// One decision at `here`, steps 1–4 of the module docs: the offset, whether it was
     /// greedy, and the number of candidates.
-    fn reference_decision<R: Rng, const L: usize, const W: usize>(
+    fn reference_decision<
+        R: Rng,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &self,
-        rules: &Rules<'_, P, L, W>,
+        rules: &Rules<'_, P, L, W, S, B>,
         rng: &mut R,
         here: u32,
     ) -> Result<(u8, bool, usize), ColonyError> {
@@ -279,13 +293,13 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
     }
 
     /// The weight of offset `o` from `here` (step 3).
-    fn plain_weight<const L: usize, const W: usize>(
+    fn plain_weight<const L: usize, const W: usize, const S: usize, const B: usize>(
         &self,
-        rules: &Rules<'_, P, L, W>,
+        rules: &Rules<'_, P, L, W, S, B>,
         here: u32,
         o: usize,
     ) -> <K::Plain as PlainArithmetic>::Value {
-        let (grid, offsets): (_, &Offsets) = (rules.grid, rules.grid.offsets());
+        let (grid, offsets): (_, &Offsets<S>) = (rules.grid, rules.grid.offsets());
         let t = grid.target(here, o);
         let tau = self.tau.get(t as usize).copied().unwrap_or(K::TAU_ZERO);
         let eta = grid.eta(t);

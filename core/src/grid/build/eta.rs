@@ -41,10 +41,10 @@ impl Eta {
     }
 
     /// The η entry of live point `c` with safety factor `safety` (1 at the goal).
-    pub(super) fn of(
+    pub(super) fn of<const S: usize>(
         &mut self,
         frame: &Frame,
-        offsets: &Offsets,
+        offsets: &Offsets<S>,
         c: GridCoord,
         safety: f64,
     ) -> u16 {

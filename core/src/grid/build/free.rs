@@ -3,9 +3,15 @@
 use super::{Ctx, FREE, Flags};
 
 /// Marks every free point [`FREE`] (and clears every other flag); returns how many.
-pub(super) fn mark<Fl: Flags + ?Sized, const O: usize, const V: usize, const F: usize>(
+pub(super) fn mark<
+    Fl: Flags + ?Sized,
+    const O: usize,
+    const V: usize,
+    const F: usize,
+    const S: usize,
+>(
     flags: &mut Fl,
-    ctx: &Ctx<'_, O, V, F>,
+    ctx: &Ctx<'_, O, V, F, S>,
 ) -> u32 {
     let mut n = 0;
     for g in 0..ctx.frame.len() {

@@ -18,7 +18,9 @@ mod reach;
 mod tables;
 mod window;
 
-use super::{DETOUR_LAMBDA, DETOUR_LAMBDA_MAX, Grid, GridError, GridStats, Heuristic, Offsets};
+use super::{
+    DETOUR_LAMBDA, DETOUR_LAMBDA_MAX, Grid, GridError, GridStats, Heuristic, Offsets, WIDE_WORDS,
+};
 use crate::frame::{Frame, GridCoord};
 use crate::geometry::filter::SolidF32;
 use crate::scene::Scene;
@@ -56,13 +58,13 @@ impl Flags for [u16] {
 }
 
 /// Read-only context shared by the passes.
-pub(crate) struct Ctx<'a, const O: usize, const V: usize, const F: usize> {
+pub(crate) struct Ctx<'a, const O: usize, const V: usize, const F: usize, const S: usize> {
     pub(crate) probe: Probe<'a, O, V, F>,
     pub(crate) frame: Frame,
-    pub(crate) offsets: Offsets,
+    pub(crate) offsets: Offsets<S>,
 }
 
-impl<const O: usize, const V: usize, const F: usize> Ctx<'_, O, V, F> {
+impl<const O: usize, const V: usize, const F: usize, const S: usize> Ctx<'_, O, V, F, S> {
     /// Target of offset `o` from point `g` at `c`, when it lies inside the grid: its index
     /// and coordinates.
     #[inline]
@@ -90,7 +92,9 @@ pub(crate) fn solids_of<const O: usize, const V: usize, const F: usize>(
     }
 }
 
-impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
+impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>
+    Grid<P, L, W, S, B>
+{
     /// Builds the grid of `scene` in place. On error the grid is left empty (not built).
     /// [`Heuristic::Detour`] uses the default sharpness [`DETOUR_LAMBDA`].
     pub fn build<const O: usize, const V: usize, const F: usize>(
@@ -133,6 +137,13 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
         let mut solids = [SolidF32::<F>::EMPTY; O];
         solids_of(scene, &mut solids);
         let window = scene.params().window;
+        let offsets = (2 * u32::from(window[0]) + 1) * (2 * u32::from(window[1]) + 1);
+        if offsets as usize > Self::MAX_OFFSETS {
+            return Err(GridError::TooManyOffsets {
+                needed: offsets,
+                capacity: Self::MAX_OFFSETS as u32,
+            });
+        }
         // The context owns the one copy of the offset tables on the stack, filled in place;
         // the grid's copy is written once at the end.
         let mut ctx = Ctx {
@@ -145,7 +156,11 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
         let goal = frame.index(frame.goal()).unwrap_or(0);
         let free = free::mark(self.eta.as_mut_slice(), &ctx);
         reach::mark(self.eta.as_mut_slice(), &ctx, goal);
-        let live = self.fill_tables(&ctx, (start, goal), heuristic, lambda)?;
+        let live = if Self::NARROW {
+            self.fill_tables::<u64, O, V, F>(&ctx, (start, goal), heuristic, lambda)
+        } else {
+            self.fill_tables::<[u64; WIDE_WORDS], O, V, F>(&ctx, (start, goal), heuristic, lambda)
+        }?;
         self.filter = ctx.probe.counts();
         self.offsets.clone_from(&ctx.offsets);
         let detour = (heuristic == Heuristic::Detour).then_some(lambda);

@@ -106,7 +106,7 @@ fn compare(scene: &Board) -> [u32; 4] {
     let mut solids = [SolidF32::<12>::EMPTY; 16];
     solids_of(scene, &mut solids);
     let probe = Probe::new(scene, &frame, &solids, window);
-    let offsets = Offsets::build(&frame, window);
+    let offsets: Offsets = Offsets::build(&frame, window);
     let [planes, rows, cols] = frame.dims();
     for g in 0..frame.len() {
         let c = frame.coord(g);

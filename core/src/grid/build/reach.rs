@@ -4,9 +4,15 @@ use super::{Ctx, FREE, Flags, REACH};
 
 /// Marks [`REACH`] every free point with a clear move to a point marked before it (the goal
 /// first).
-pub(super) fn mark<Fl: Flags + ?Sized, const O: usize, const V: usize, const F: usize>(
+pub(super) fn mark<
+    Fl: Flags + ?Sized,
+    const O: usize,
+    const V: usize,
+    const F: usize,
+    const S: usize,
+>(
     flags: &mut Fl,
-    ctx: &Ctx<'_, O, V, F>,
+    ctx: &Ctx<'_, O, V, F, S>,
     goal: u32,
 ) {
     if flags.get(goal) & FREE != 0 {

@@ -6,14 +6,18 @@
 //! the next plane's flags (the targets) are still intact.
 
 use super::eta::Eta;
-use super::{Ctx, Flags, LIVE, REACH, window};
+use super::window::{self, MoveBits};
+use super::{Ctx, Flags, LIVE, REACH};
 use crate::grid::{Grid, GridError, Heuristic};
 
-impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
+impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>
+    Grid<P, L, W, S, B>
+{
     /// Fills the live bitmap and ranks, the masks and η; returns how many points are live.
-    pub(super) fn fill_tables<const O: usize, const V: usize, const F: usize>(
+    /// `M` holds a point's moves during the sweep (`u64` on the narrow grid).
+    pub(super) fn fill_tables<M: MoveBits, const O: usize, const V: usize, const F: usize>(
         &mut self,
-        ctx: &Ctx<'_, O, V, F>,
+        ctx: &Ctx<'_, O, V, F, S>,
         (start, goal): (u32, u32),
         h: Heuristic,
         lambda: f64,
@@ -42,14 +46,19 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
                     *w |= 1 << (g & 31);
                 }
                 let c = ctx.frame.coord(g);
-                let (clear, safety) = window::of(self.eta.as_mut_slice(), ctx, g, c, slab);
-                let (clear, safety) = if g == goal { (0, 1.0) } else { (clear, safety) };
+                let (clear, safety) =
+                    window::of::<M, _, O, V, F, S>(self.eta.as_mut_slice(), ctx, g, c, slab);
+                let (clear, safety) = if g == goal {
+                    (M::EMPTY, 1.0)
+                } else {
+                    (clear, safety)
+                };
                 self.put_mask(live, clear);
                 live += 1;
                 let value = eta.of(&ctx.frame, &ctx.offsets, c, safety);
                 Flags::put(self.eta.as_mut_slice(), g, value);
             }
-            self.keep_live_moves(ctx, i, first);
+            self.keep_live_moves::<M, O, V, F>(ctx, i, first);
         }
         for r in self
             .live_rank
@@ -69,9 +78,9 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
 
     /// The second look at plane `i` (whose first live point has rank `first`): its masks
     /// keep the moves to live points of the next plane, now final.
-    fn keep_live_moves<const O: usize, const V: usize, const F: usize>(
+    fn keep_live_moves<M: MoveBits, const O: usize, const V: usize, const F: usize>(
         &mut self,
-        ctx: &Ctx<'_, O, V, F>,
+        ctx: &Ctx<'_, O, V, F, S>,
         i: u32,
         first: u32,
     ) {
@@ -80,8 +89,8 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
             if !self.live_bit(g) {
                 continue;
             }
-            let clear = self.stored_mask(r);
-            let moves = window::live_moves(self.eta.as_slice(), ctx, g, clear);
+            let clear: M = self.stored_mask(r);
+            let moves = clear.live(self.eta.as_slice(), ctx, g);
             self.put_mask(r, moves);
             r += 1;
         }
@@ -93,16 +102,13 @@ impl<const P: usize, const L: usize, const W: usize> Grid<P, L, W> {
             .is_some_and(|w| w >> (g & 31) & 1 == 1)
     }
 
-    fn put_mask(&mut self, r: u32, mask: u64) {
+    fn put_mask<M: MoveBits>(&mut self, r: u32, mask: M) {
         if let Some(m) = self.masks.get_mut(r as usize) {
-            let b = mask.to_le_bytes();
-            *m = [b[0], b[1], b[2], b[3], b[4], b[5], b[6]];
+            mask.store(m);
         }
     }
 
-    fn stored_mask(&self, r: u32) -> u64 {
-        self.masks.get(r as usize).map_or(0, |m| {
-            u64::from_le_bytes([m[0], m[1], m[2], m[3], m[4], m[5], m[6], 0])
-        })
+    fn stored_mask<M: MoveBits>(&self, r: u32) -> M {
+        self.masks.get(r as usize).map_or(M::EMPTY, |m| M::load(m))
     }
 }
