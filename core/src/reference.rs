@@ -86,9 +86,9 @@ pub const HOST_ITERATIONS: usize = 1024;
 /// Bitmap words of the host preset.
 pub const HOST_WORDS: usize = words_for(HOST_POINTS);
 
-/// Grid points of the large host preset: 2^21, over 2 million (the paper scene at spacing
-/// 0.125 has 161 × 161 × 81 = 2,099,601, just over).
-pub const LARGE_POINTS: usize = 1 << 21;
+/// Grid points of the large host preset: 2.1 million, the paper scene at spacing 0.125
+/// (161 × 161 × 81 = 2,099,601 points).
+pub const LARGE_POINTS: usize = 2_100_000;
 /// Live points of the large host preset (every point may be live).
 pub const LARGE_LIVE: usize = LARGE_POINTS;
 /// Bitmap words of the large host preset.

@@ -5,7 +5,7 @@
 //!   rule) and the optimum choose the same moves. The wide walk is a plain loop of its own
 //!   (`core/src/colony/wide.rs`), so this compares two implementations of each decision.
 //! - The paper scene at spacing 0.5 with the paper's physical window ([6, 6], 169 offsets,
-//!   `scenes/paper-half.toml`) plans through the real binary: its optimum is no longer than
+//!   `scenes/large/paper-half.toml`) plans through the real binary: its optimum is no longer than
 //!   the spacing-1 grid's (every spacing-1 path is a path there too) and its path passes the
 //!   independent checker.
 //! - A 64-obstacle random scene on a [4, 4] window: the grid optimum equals the checker's
@@ -142,7 +142,7 @@ fn the_paper_scene_at_half_spacing_plans_with_the_paper_window_through_the_binar
         .unwrap();
     let plan = host_sim_json(&[
         "plan",
-        "scenes/paper-half.toml",
+        "scenes/large/paper-half.toml",
         "--algorithm",
         "optimal",
         "--json",
@@ -163,7 +163,13 @@ fn the_paper_scene_at_half_spacing_plans_with_the_paper_window_through_the_binar
         .check_path(&path, length)
         .unwrap();
 
-    let bench = host_sim_json(&["bench", "scenes/paper-half.toml", "--runs", "2", "--json"]);
+    let bench = host_sim_json(&[
+        "bench",
+        "scenes/large/paper-half.toml",
+        "--runs",
+        "2",
+        "--json",
+    ]);
     assert_eq!(bench["optimum"].as_f64(), Some(length));
     for colony in ["improved", "classic"] {
         let best = bench["algorithms"][colony]["min"].as_f64().unwrap();

@@ -211,6 +211,17 @@ impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: us
         core::mem::size_of::<Self>()
     }
 
+    /// Bytes of this grid's tables that the last build filled: η of every point, the live
+    /// bitmap and its ranks, the mask of every live point, and the offset tables (what a grid
+    /// sized for exactly this scene would take; [`Grid::memory_bytes`] is the capacity's).
+    pub fn used_bytes(&self) -> usize {
+        let points = self.stats.points as usize;
+        2 * points
+            + 8 * points.div_ceil(32)
+            + B * self.stats.live as usize
+            + core::mem::size_of::<Offsets<S>>()
+    }
+
     /// The frame of the last successful build.
     pub fn frame(&self) -> Option<&Frame> {
         self.frame.as_ref()

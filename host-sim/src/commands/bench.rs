@@ -86,6 +86,8 @@ pub struct BenchReport {
     pub optimum_time_ms: f64,
     /// Grid build time (ms).
     pub grid_build_ms: f64,
+    /// Bytes of the grid: what this scene's tables fill, and the grid type's capacity.
+    pub grid_bytes: GridBytes,
     /// Colony arithmetic.
     pub kernel: &'static str,
     /// Improved-colony preset.
@@ -104,6 +106,15 @@ pub struct BenchReport {
     /// The Table-5 table, for the text.
     #[serde(skip)]
     pub table: Table,
+}
+
+/// `"grid_bytes"`: the grid's memory (`Grid::used_bytes`, `Grid::memory_bytes`).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct GridBytes {
+    /// Filled by this scene's build.
+    pub used: usize,
+    /// The grid type's whole capacity (what the host allocates).
+    pub capacity: usize,
 }
 
 /// `"smoothed"`: every run's path smoothed off the grid.
@@ -242,6 +253,10 @@ fn bench_on<const P: usize, const L: usize, const W: usize, const S: usize, cons
         },
         optimum_time_ms: optimal.millis,
         grid_build_ms: p.build_ms,
+        grid_bytes: GridBytes {
+            used: p.grid.used_bytes(),
+            capacity: std::mem::size_of::<spacearm_core::grid::Grid<P, L, W, S, B>>(),
+        },
         kernel: a.colony.kernel.name(),
         preset: p.file.preset.name(),
         heuristic: p.heuristic.name(),
@@ -308,6 +323,11 @@ impl Report for BenchReport {
             self.runs,
             self.kernel,
             self.preset
+        );
+        let _ = writeln!(
+            t,
+            "grid memory: {} bytes filled by this scene, {} bytes of grid type capacity",
+            self.grid_bytes.used, self.grid_bytes.capacity
         );
         let _ = writeln!(t);
         t.push_str(&self.table.text());
