@@ -25,36 +25,51 @@
 use spacearm_core::colony::{Colony, ColonyConfig, ColonyError, Fixed, Float, Kernel, Preset};
 use spacearm_core::geometry::MAX_FACES;
 use spacearm_core::grid::{GridError, Heuristic, MAX_OFFSETS};
+use spacearm_core::params::MAX_WINDOW_OFFSETS;
 use spacearm_core::reference::{
     SMALL_ANTS, SMALL_ITERATIONS, SMALL_LIVE, SMALL_MOVES, SMALL_POINTS, SmallGrid,
 };
 use spacearm_core::scene::{MAX_OBSTACLES, MainAxis, Scene, SceneError, SceneParams};
 use spacearm_tests::runs::SmallColonyOf;
 
-/// Every window the scene accepts has at most `MAX_OFFSETS` offsets; the largest has 55.
+/// Every window the scene accepts has at most `MAX_WINDOW_OFFSETS` (255) offsets, the largest
+/// [7, 8]'s 255; the narrow grid builds those of at most `MAX_OFFSETS` (the largest has 55) and
+/// refuses the rest by name.
 #[test]
-fn the_largest_accepted_window_has_55_offsets() {
-    let mut largest = 0;
+fn the_largest_accepted_window_has_255_offsets_and_the_narrow_grid_55() {
+    let (mut largest, mut narrow) = (0, 0);
     for a in 1..=60u16 {
         for b in 1..=60u16 {
             let p = params([8, 8], [a, b], 1.0);
             let n = (2 * usize::from(a) + 1) * (2 * usize::from(b) + 1);
             match Scene::<1>::new_checked(p, &[]) {
                 Ok(s) => {
-                    assert!(n <= MAX_OFFSETS, "window {a}x{b}: {n} offsets accepted");
-                    let mut g = Box::new(SmallGrid::new());
-                    g.build(&s, Heuristic::Ratio).expect("small grid builds");
-                    assert_eq!(g.offsets().count(), n);
+                    assert!(n <= MAX_WINDOW_OFFSETS, "window {a}x{b}: {n} offsets accepted");
                     largest = largest.max(n);
+                    let mut g = Box::new(SmallGrid::new());
+                    match g.build(&s, Heuristic::Ratio) {
+                        Ok(_) => {
+                            assert!(n <= MAX_OFFSETS);
+                            assert_eq!(g.offsets().count(), n);
+                            narrow = narrow.max(n);
+                        }
+                        Err(e) => {
+                            let want = GridError::TooManyOffsets {
+                                needed: n as u32,
+                                capacity: MAX_OFFSETS as u32,
+                            };
+                            assert_eq!(e, want, "window {a}x{b}");
+                        }
+                    }
                 }
                 Err(e) => {
                     assert_eq!(e, SceneError::WindowTooLarge, "window {a}x{b}");
-                    assert!(n > MAX_OFFSETS);
+                    assert!(n > MAX_WINDOW_OFFSETS);
                 }
             }
         }
     }
-    assert_eq!(largest, 55);
+    assert_eq!((largest, narrow), (255, 55));
 }
 
 /// Planes along x, `rows × cols` cross-section with unit spacing, start and goal centred.

@@ -89,9 +89,9 @@ fn empty_or_oversized_window_is_refused() {
         with(|p| p.window = [3, 0]).err(),
         Some(SceneError::EmptyWindow)
     );
-    // (2·4+1)² = 81 offsets do not fit a 56-bit move mask.
+    // (2·8+1)² = 289 offsets: more than a byte per move numbers (255).
     assert_eq!(
-        with(|p| p.window = [4, 4]).err(),
+        with(|p| p.window = [8, 8]).err(),
         Some(SceneError::WindowTooLarge)
     );
 }
