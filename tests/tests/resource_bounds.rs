@@ -44,7 +44,10 @@ fn the_largest_accepted_window_has_255_offsets_and_the_narrow_grid_55() {
             let n = (2 * usize::from(a) + 1) * (2 * usize::from(b) + 1);
             match Scene::<1>::new_checked(p, &[]) {
                 Ok(s) => {
-                    assert!(n <= MAX_WINDOW_OFFSETS, "window {a}x{b}: {n} offsets accepted");
+                    assert!(
+                        n <= MAX_WINDOW_OFFSETS,
+                        "window {a}x{b}: {n} offsets accepted"
+                    );
                     largest = largest.max(n);
                     let mut g = Box::new(SmallGrid::new());
                     match g.build(&s, Heuristic::Ratio) {
