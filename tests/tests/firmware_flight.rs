@@ -232,10 +232,9 @@ fn the_flight_loop_plans_over_its_uart_like_host_sim() {
         };
         assert_eq!(ack.state, PlanState::Planning, "{label}: {ack:?}");
         // The grid build is the one long call, counted at most once (the deadlines it passed
-        // are skipped, not each counted). Measured: 1 overrun before issue 17's grid-build
-        // changes, 0 with them merged on top of issue 19's; why the 54 M-instruction build no
-        // longer shows as an overrun is not yet understood (the lead's notes), so the test
-        // pins only what the schedule guarantees.
+        // are skipped, not each counted). Whether it overruns a period, and whether that is
+        // counted before this acknowledgement, depends on the tick's phase when the frame
+        // arrives, and that follows the host's wall clock: 1 and 0 have both been measured.
         let build = ack.overruns;
         assert!(
             build <= 1,
@@ -262,9 +261,13 @@ fn the_flight_loop_plans_over_its_uart_like_host_sim() {
             done.steps, 100,
             "{label}: one slice per iteration: {done:?}"
         );
-        assert_eq!(
-            done.overruns, build,
-            "{label}: no colony iteration overran: {done:?}"
+        // The build's overrun may be counted after the acknowledgement: the frame's arrival in
+        // guest time follows the host's wall clock, so the build can start at any phase of
+        // the tick (seen once under load: ack 0, done 1). At most one in all, then: the build
+        // (a colony iteration, ~0.3 M instructions, is far inside a period).
+        assert!(
+            done.overruns >= build && done.overruns <= 1,
+            "{label}: overruns beyond the grid build's one: {done:?}"
         );
         assert_eq!(done.best_length, Some(w.length));
 
@@ -288,7 +291,7 @@ fn the_flight_loop_plans_over_its_uart_like_host_sim() {
         assert_eq!(s.last_error, FrameError::BadCrc.code(), "{label}: {s:?}");
         assert_eq!(
             (s.state, s.steps, s.overruns),
-            (PlanState::Done, 100, build),
+            (PlanState::Done, 100, done.overruns),
             "{label}"
         );
 
@@ -304,8 +307,9 @@ fn the_flight_loop_plans_over_its_uart_like_host_sim() {
         let high_water = region - untouched;
         let headroom = 100 * untouched / region;
         eprintln!(
-            "firmware_flight: {label}: plan over the UART = host-sim, overruns = {build} (the grid \
+            "firmware_flight: {label}: plan over the UART = host-sim, overruns = {} (the grid \
              build); STACK high_water={high_water} region={region} headroom={headroom}% in {:.1} s",
+            done.overruns,
             t0.elapsed().as_secs_f64()
         );
         assert!(
