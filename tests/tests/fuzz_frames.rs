@@ -34,11 +34,12 @@ use spacearm_tests::fuzz::{self, Budget, Report, Rng};
 type Link = MemLink<4096, 4096>;
 
 /// What the independent de-framer makes of a stream: one entry per non-empty segment between
-/// delimiters (a trailing segment without delimiter is still pending).
+/// delimiters. A trailing segment without delimiter is still pending, unless it is already
+/// longer than a frame can be: the receiver says so as soon as it overflows.
 fn reference_frames(stream: &[u8]) -> Vec<Result<Vec<u8>, FrameError>> {
     let mut out = Vec::new();
     let mut segments: Vec<&[u8]> = stream.split(|&b| b == 0).collect();
-    segments.pop();
+    let pending = segments.pop().unwrap_or_default();
     for seg in segments.into_iter().filter(|s| !s.is_empty()) {
         if seg.len() > MAX_WIRE {
             out.push(Err(FrameError::Oversized));
@@ -49,6 +50,9 @@ fn reference_frames(stream: &[u8]) -> Vec<Result<Vec<u8>, FrameError>> {
             Ok(n) => Ok(buf[..n].to_vec()),
             Err(_) => Err(FrameError::Cobs),
         });
+    }
+    if pending.len() > MAX_WIRE {
+        out.push(Err(FrameError::Oversized));
     }
     out
 }
