@@ -240,25 +240,11 @@ fn run_inner<const P: usize, const L: usize, const W: usize, const S: usize, con
         restarts,
         millis_to_best,
     } = run;
-    Ok(Outcome {
-        points: path.points().to_vec(),
-        world: path
-            .points()
-            .iter()
-            .map(|&g| {
-                let w = p.grid.world(g);
-                [w.x, w.y, w.z]
-            })
-            .collect(),
-        length: path.length(),
-        best_iteration,
-        history,
-        hash: path.hash(&p.grid),
-        iterations,
-        restarts,
-        millis,
-        millis_to_best: millis_to_best.unwrap_or(millis),
-    })
+    let mut out = outcome_of(p, &path, best_iteration, history, millis);
+    out.iterations = iterations;
+    out.restarts = restarts;
+    out.millis_to_best = millis_to_best.unwrap_or(millis);
+    Ok(out)
 }
 
 /// The outcome of a grid path found on `p` outside the usual runs (the arm planner's
