@@ -19,9 +19,10 @@
 //! the sum of the costs is `f64` basic operations (IEEE on every target). So the same table
 //! gives the same scores, and therefore the same decisions, on the host and the firmware.
 
+use super::iteration::Begun;
 use super::walk::rule;
 use super::wheel::Wheel;
-use super::{Algorithm, Colony, ColonyError, Kernel, Progress, State};
+use super::{Colony, ColonyError, Kernel, Progress};
 use super::{NB, NS};
 use crate::grid::{Grid, MAX_OFFSETS, Offsets};
 use rand_core::Rng;
@@ -323,33 +324,15 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         if !costs.matches(grid) {
             return Err(ColonyError::GridChanged);
         }
-        match self.state {
-            State::Idle => return Err(ColonyError::NotStarted),
-            State::Done => return Ok(self.progress()),
-            State::Running => {}
-        }
-        if grid.generation() != self.generation || grid.frame().is_none() {
-            self.state = State::Idle;
-            return Err(ColonyError::GridChanged);
-        }
-        let Some(mut rng) = self.rng.take() else {
-            return Err(ColonyError::NotStarted);
+        let mut rng = match self.begin_iteration(grid)? {
+            Begun::Finished(progress) => return Ok(progress),
+            Begun::Walk(rng) => rng,
         };
         let walked = self.walk_all_scored(grid, &mut rng, costs);
         self.rng = Some(rng);
         walked?;
-        if self.config.algorithm == Algorithm::Improved {
-            self.reinforce_best(grid);
-        } else {
-            self.evaporate_and_deposit(grid);
-        }
-        if let Some(h) = self.history.get_mut(self.iter as usize) {
-            *h = self.best_exact;
-        }
-        self.iter += 1;
-        if self.iter >= u32::from(self.config.iterations) {
-            self.state = State::Done;
-        }
+        self.update_pheromone(grid);
+        self.count_iteration();
         Ok(self.progress())
     }
 

@@ -20,6 +20,7 @@ mod candidates;
 mod config;
 mod detour;
 mod error;
+mod iteration;
 mod kernel;
 mod pheromone;
 #[cfg(feature = "reference-walk")]
@@ -48,6 +49,7 @@ pub use timed::{HOLDS, TimedAnts, TimedConfig};
 
 use crate::grid::{Grid, Heuristic};
 use crate::path::{GridPath, exact_length};
+use iteration::Begun;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro128PlusPlus;
 
@@ -187,14 +189,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         self.q0_threshold = libm::round(config.q0 * 4_294_967_296.0) as u64;
         self.rng = Some(Xoshiro128PlusPlus::seed_from_u64(seed));
         self.generation = grid.generation();
-        self.has_best = false;
-        self.best_iter = 0;
-        self.best_exact = 0.0;
-        self.has_epoch = false;
-        self.epoch_iter = 0;
-        self.restarts = 0;
-        self.iter = 0;
-        self.state = State::Running;
+        self.reset_run();
         Ok(())
     }
 
@@ -203,17 +198,9 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         &mut self,
         grid: &Grid<P, L, W, S, B>,
     ) -> Result<Progress, ColonyError> {
-        match self.state {
-            State::Idle => return Err(ColonyError::NotStarted),
-            State::Done => return Ok(self.progress()),
-            State::Running => {}
-        }
-        if grid.generation() != self.generation || grid.frame().is_none() {
-            self.state = State::Idle;
-            return Err(ColonyError::GridChanged);
-        }
-        let Some(mut rng) = self.rng.take() else {
-            return Err(ColonyError::NotStarted);
+        let mut rng = match self.begin_iteration(grid)? {
+            Begun::Finished(progress) => return Ok(progress),
+            Begun::Walk(rng) => rng,
         };
         #[cfg(not(feature = "reference-walk"))]
         let walked = self.walk_all(grid, &mut rng);
@@ -225,20 +212,14 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         };
         self.rng = Some(rng);
         walked?;
-        // Classic otherwise: `start` validated the configuration, which refuses `Optimal`.
-        if self.config.algorithm == Algorithm::Improved {
-            self.reinforce_best(grid);
-        } else {
-            self.evaporate_and_deposit(grid);
-        }
-        if let Some(h) = self.history.get_mut(self.iter as usize) {
-            *h = self.best_exact;
-        }
-        self.iter += 1;
-        if self.iter >= u32::from(self.config.iterations) || self.converged() {
-            self.state = State::Done;
-        } else if self.stagnant() {
-            self.reinitialise();
+        self.update_pheromone(grid);
+        self.count_iteration();
+        if self.state == State::Running {
+            if self.converged() {
+                self.state = State::Done;
+            } else if self.stagnant() {
+                self.reinitialise();
+            }
         }
         Ok(self.progress())
     }

@@ -19,6 +19,7 @@
 //! ([`Colony::restart_timed`]: pheromone, random stream and configuration kept, a new origin,
 //! bucket and iteration count): the warm replan of the closed loop.
 
+use super::iteration::Begun;
 use super::walk::rule;
 use super::wheel::Wheel;
 use super::{Colony, ColonyConfig, ColonyError, Kernel, Progress, State};
@@ -198,14 +199,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         let straight = (grid.world(grid.goal()) - grid.world(origin)).norm();
         self.consts = K::prepare(&self.config, straight, grid.offsets());
         self.moves = moves;
-        self.has_best = false;
-        self.best_iter = 0;
-        self.best_exact = 0.0;
-        self.has_epoch = false;
-        self.epoch_iter = 0;
-        self.restarts = 0;
-        self.iter = 0;
-        self.state = State::Running;
+        self.reset_run();
         ants.origin = origin;
         ants.start = start;
         ants.finished = 0;
@@ -221,22 +215,16 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         dynamic: &D,
         ants: &mut TimedAnts<A, N>,
     ) -> Result<Progress, ColonyError> {
-        match self.state {
-            State::Idle => return Err(ColonyError::NotStarted),
-            State::Done => return Ok(self.progress()),
-            State::Running => {}
-        }
-        if grid.generation() != self.generation || grid.frame().is_none() {
-            self.state = State::Idle;
-            return Err(ColonyError::GridChanged);
-        }
         let t = dynamic.timing();
-        if t.count() == 0 || t.count() != grid.offsets().count() {
+        let timed = t.count() != 0 && t.count() == grid.offsets().count();
+        let mut rng = match self.begin_iteration(grid)? {
+            Begun::Finished(progress) => return Ok(progress),
+            Begun::Walk(rng) => rng,
+        };
+        if !timed {
+            self.rng = Some(rng);
             return Err(ColonyError::NotTimed);
         }
-        let Some(mut rng) = self.rng.take() else {
-            return Err(ColonyError::NotStarted);
-        };
         let walked = self.walk_all_timed(grid, dynamic, &mut rng, ants);
         self.rng = Some(rng);
         walked?;
@@ -246,13 +234,7 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         } else {
             self.evaporate_and_deposit_from(grid, ants.origin, ants.finished);
         }
-        if let Some(h) = self.history.get_mut(self.iter as usize) {
-            *h = self.best_exact;
-        }
-        self.iter += 1;
-        if self.iter >= u32::from(self.config.iterations) {
-            self.state = State::Done;
-        }
+        self.count_iteration();
         Ok(self.progress())
     }
 
