@@ -98,7 +98,7 @@ fn optimum(c: &mut Criterion) {
         .windows(2)
         .map(|w| (grid.world(w[1]) - grid.world(w[0])).norm())
         .sum();
-    let dp_len = dp.solve::<_, _, _, _, 25>(&grid).expect("dp").length();
+    let dp_len = dp.solve::<_, _, _, _, _, 25>(&grid).expect("dp").length();
     assert!(
         (exact - dp_len).abs() < 1e-9,
         "dijkstra {exact} vs dp {dp_len}"

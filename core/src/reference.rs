@@ -106,7 +106,7 @@ pub type SmallColony = Colony<Fixed, SMALL_POINTS, SMALL_MOVES, SMALL_ANTS, SMAL
 /// The `f32` reference colony for [`SmallGrid`].
 pub type SmallFloatColony = Colony<Float, SMALL_POINTS, SMALL_MOVES, SMALL_ANTS, SMALL_ITERATIONS>;
 /// Optimum scratch for [`SmallGrid`].
-pub type SmallOptimum = GridOptimum<SMALL_LIVE>;
+pub type SmallOptimum = GridOptimum<SMALL_POINTS>;
 /// A path on [`SmallGrid`].
 pub type SmallPath = GridPath<{ SMALL_MOVES + 1 }>;
 
@@ -118,14 +118,14 @@ pub type LargeGrid = Grid<LARGE_POINTS, LARGE_LIVE, LARGE_WORDS, WIDE_SLOTS, LAR
 /// The fixed-point colony for [`LargeGrid`].
 pub type LargeColony = Colony<Fixed, LARGE_POINTS, HOST_MOVES, HOST_ANTS, HOST_ITERATIONS>;
 /// Optimum scratch for [`LargeGrid`].
-pub type LargeOptimum = GridOptimum<LARGE_LIVE>;
+pub type LargeOptimum = GridOptimum<LARGE_POINTS>;
 
 /// The fixed-point colony for [`HostGrid`].
 pub type HostColony = Colony<Fixed, HOST_POINTS, HOST_MOVES, HOST_ANTS, HOST_ITERATIONS>;
 /// The `f32` reference colony for [`HostGrid`].
 pub type HostFloatColony = Colony<Float, HOST_POINTS, HOST_MOVES, HOST_ANTS, HOST_ITERATIONS>;
 /// Optimum scratch for [`HostGrid`].
-pub type HostOptimum = GridOptimum<HOST_LIVE>;
+pub type HostOptimum = GridOptimum<HOST_POINTS>;
 /// A path on [`HostGrid`].
 pub type HostPath = GridPath<{ HOST_MOVES + 1 }>;
 

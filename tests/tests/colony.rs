@@ -11,13 +11,13 @@ use spacearm_core::colony::{
 };
 use spacearm_core::grid::Heuristic;
 use spacearm_core::optimum::GridOptimum;
-use spacearm_core::reference::{SMALL_LIVE, SmallGrid, SmallPath};
+use spacearm_core::reference::{SMALL_POINTS, SmallGrid, SmallPath};
 use spacearm_tests::bridge::{self, world_points};
 use spacearm_tests::runs::{self, SmallColonyOf};
 use spacearm_tests::{Axis, Checker, RawScene, paper_raw};
 
 fn optimum(grid: &SmallGrid) -> f64 {
-    let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
+    let mut dp = Box::new(GridOptimum::<SMALL_POINTS>::new());
     let p: SmallPath = dp.solve(grid).unwrap();
     p.length()
 }
@@ -266,9 +266,9 @@ fn unbuilt_unreachable_and_oversized_grids_are_refused() {
         let mut f: Box<SmallColonyOf<Float>> = Box::new(Colony::new());
         assert_eq!(f.start(&*grid, &cfg, 1), Err(ColonyError::Unreachable));
     }
-    let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
+    let mut dp = Box::new(GridOptimum::<SMALL_POINTS>::new());
     assert_eq!(
-        dp.solve::<_, _, _, _, 25>(&*grid).err(),
+        dp.solve::<_, _, _, _, _, 25>(&*grid).err(),
         Some(spacearm_core::optimum::OptimumError::Unreachable)
     );
 

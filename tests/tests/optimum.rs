@@ -6,7 +6,7 @@
 //! `Unreachable`.
 
 use spacearm_core::optimum::{GridOptimum, OptimumError};
-use spacearm_core::reference::{SMALL_LIVE, SmallGrid, SmallPath};
+use spacearm_core::reference::{SMALL_POINTS, SmallGrid, SmallPath};
 use spacearm_tests::bridge::{self, BuildError, world_points};
 use spacearm_tests::fuzz::Rng;
 use spacearm_tests::{Axis, Checker, P3, RawScene, brute_force};
@@ -18,7 +18,7 @@ fn int(rng: &mut Rng, n: u32) -> f64 {
 }
 
 fn solve(grid: &SmallGrid) -> Result<SmallPath, OptimumError> {
-    let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
+    let mut dp = Box::new(GridOptimum::<SMALL_POINTS>::new());
     dp.solve(grid)
 }
 
@@ -189,11 +189,11 @@ fn unbuilt_grid_has_no_optimum() {
 #[test]
 fn result_capacity_too_small_is_path_too_long() {
     let (_, grid) = bridge::small_grid(&spacearm_tests::paper_raw()).unwrap();
-    let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
+    let mut dp = Box::new(GridOptimum::<SMALL_POINTS>::new());
     // 21 points do not fit a path of capacity 20.
     assert_eq!(
-        dp.solve::<_, _, _, _, 20>(&grid).err(),
+        dp.solve::<_, _, _, _, _, 20>(&grid).err(),
         Some(OptimumError::PathTooLong)
     );
-    assert!(dp.solve::<_, _, _, _, 21>(&grid).is_ok());
+    assert!(dp.solve::<_, _, _, _, _, 21>(&grid).is_ok());
 }

@@ -9,7 +9,7 @@
 use spacearm_core::colony::{ColonyConfig, Fixed, Float, Preset};
 use spacearm_core::optimum::GridOptimum;
 use spacearm_core::reference::{
-    PAPER_OBSTACLES, PAPER_PARAMS, SMALL_LIVE, SmallGrid, SmallPath, paper_scene,
+    PAPER_OBSTACLES, PAPER_PARAMS, SMALL_POINTS, SmallGrid, SmallPath, paper_scene,
 };
 use spacearm_core::scene::MainAxis;
 use spacearm_tests::bridge::{self, world_points};
@@ -23,7 +23,7 @@ fn paper_grid() -> Box<SmallGrid> {
 }
 
 fn optimum(grid: &SmallGrid) -> SmallPath {
-    let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
+    let mut dp = Box::new(GridOptimum::<SMALL_POINTS>::new());
     dp.solve(grid).expect("the paper scene is solvable")
 }
 

@@ -18,7 +18,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use spacearm_core::colony::{Colony, ColonyConfig, ColonyError, Fixed, Float, Kernel, Preset};
 use spacearm_core::optimum::{GridOptimum, OptimumError};
-use spacearm_core::reference::{SMALL_LIVE, SmallGrid, SmallPath};
+use spacearm_core::reference::{SMALL_POINTS, SmallGrid, SmallPath};
 use spacearm_core::scene::SceneError;
 use spacearm_tests::bridge::{self, BuildError, world_points};
 use spacearm_tests::runs::SmallColonyOf;
@@ -294,7 +294,7 @@ fn check_scene(raw: RawScene, seed: u64) -> Result<Covered, TestCaseError> {
         "checker's BFS and sweep disagree"
     );
 
-    let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
+    let mut dp = Box::new(GridOptimum::<SMALL_POINTS>::new());
     let solved: Result<SmallPath, OptimumError> = dp.solve(&*grid);
     prop_assert_eq!(grid.is_reachable(), bfs, "grid reachability vs checker BFS");
     let mut covered = Covered::default();

@@ -85,8 +85,8 @@ fn a_wide_grid_is_the_narrow_grid_on_a_window_both_hold() {
             assert!(words[1..].iter().all(|x| *x == 0));
             assert_eq!(n.mask_words(g), words);
         }
-        let dn: Path = GridOptimum::<SMALL_LIVE>::new().solve(&*n).unwrap();
-        let dw: Path = GridOptimum::<SMALL_LIVE>::new().solve(&*w).unwrap();
+        let dn: Path = GridOptimum::<SMALL_POINTS>::new().solve(&*n).unwrap();
+        let dw: Path = GridOptimum::<SMALL_POINTS>::new().solve(&*w).unwrap();
         assert_eq!(dn, dw, "{h:?} optimum");
         for (name, config) in configs() {
             for seed in 1..=2 {
@@ -137,7 +137,7 @@ fn host_sim_json(args: &[&str]) -> serde_json::Value {
 #[test]
 fn the_paper_scene_at_half_spacing_plans_with_the_paper_window_through_the_binary() {
     // The spacing-1 grid's optimum, by the core on the narrow grid.
-    let coarse: Path = GridOptimum::<SMALL_LIVE>::new()
+    let coarse: Path = GridOptimum::<SMALL_POINTS>::new()
         .solve(&*narrow_and_wide(&paper_scene().unwrap(), Heuristic::Ratio).0)
         .unwrap();
     let plan = host_sim_json(&[
@@ -197,7 +197,7 @@ fn a_64_obstacle_scene_plans_to_the_checkers_own_optimum() {
         let answer = checker.graph().answer();
         assert!(answer.is_certain(), "seed {seed}: a boundary case");
         match (
-            GridOptimum::<SMALL_LIVE>::new().solve(&*grid),
+            GridOptimum::<SMALL_POINTS>::new().solve(&*grid),
             answer.strict,
         ) {
             (Ok(path), Some(best)) => {

@@ -6,11 +6,11 @@ use super::*;
 use crate::optimum::GridOptimum;
 use crate::path::GridPath;
 use crate::reference::testing::paper_grid;
-use crate::reference::{SMALL_LIVE, SMALL_MOVES, SmallColony, SmallFloatColony, SmallGrid};
+use crate::reference::{SMALL_MOVES, SMALL_POINTS, SmallColony, SmallFloatColony, SmallGrid};
 use std::boxed::Box;
 
 fn optimum(g: &SmallGrid) -> f64 {
-    let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
+    let mut dp = Box::new(GridOptimum::<SMALL_POINTS>::new());
     let p: GridPath<{ SMALL_MOVES + 1 }> = dp.solve(g).unwrap();
     p.length()
 }

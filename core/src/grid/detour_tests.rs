@@ -8,7 +8,7 @@ use super::*;
 use crate::optimum::GridOptimum;
 use crate::path::GridPath;
 use crate::reference::testing::paper_grid;
-use crate::reference::{SMALL_LIVE, SMALL_MOVES, SmallGrid, paper_scene};
+use crate::reference::{SMALL_MOVES, SMALL_POINTS, SmallGrid, paper_scene};
 
 /// A 3×3 window's offsets on a grid of spacing `h`.
 fn window_offsets(h: [f64; 3]) -> Offsets {
@@ -86,7 +86,7 @@ fn lower_bound_is_admissible_and_exact_on_a_cubic_grid() {
 #[test]
 fn lower_bound_never_exceeds_the_optimal_remainder() {
     let grid = paper_grid(Heuristic::Detour);
-    let mut dp = std::boxed::Box::new(GridOptimum::<SMALL_LIVE>::new());
+    let mut dp = std::boxed::Box::new(GridOptimum::<SMALL_POINTS>::new());
     let path: GridPath<{ SMALL_MOVES + 1 }> = dp.solve(&grid).unwrap();
     let pts = path.points();
     let mut rest = path.length();

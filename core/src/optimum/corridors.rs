@@ -19,23 +19,30 @@ use heapless::Vec;
 /// Via points examined per call of [`Corridors::distinct`] (the shortest first).
 pub const MAX_VIA: usize = 96;
 
-/// Scratch of the forward sweep over `L` live points (as the grid's capacity); the backward
-/// sweep is a [`GridOptimum`]'s. [`Corridors::sweep`] runs both and returns a [`Swept`]
+/// Scratch of the forward sweep over `N` grid points (the grid's point capacity, indexed by
+/// the point as a [`GridOptimum`] is); the backward sweep is a [`GridOptimum`]'s. [`Corridors::sweep`] runs both and returns a [`Swept`]
 /// that borrows the grid and both scratches, so its answers always belong together.
 #[derive(Clone, Debug)]
-pub struct Corridors<const L: usize> {
-    from_start: [f64; L],
+pub struct Corridors<const N: usize> {
+    from_start: [f64; N],
     /// The offset of the last move of the best path from the start to each point.
-    pred: [u8; L],
+    pred: [u8; N],
 }
 
 /// Both sweeps of one grid: through-lengths, paths through points, corridors.
 #[derive(Clone, Copy, Debug)]
-pub struct Swept<'a, const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>
-{
+pub struct Swept<
+    'a,
+    const N: usize,
+    const P: usize,
+    const L: usize,
+    const W: usize,
+    const S: usize,
+    const B: usize,
+> {
     grid: &'a Grid<P, L, W, S, B>,
-    to_goal: &'a GridOptimum<L>,
-    fw: &'a Corridors<L>,
+    to_goal: &'a GridOptimum<N>,
+    fw: &'a Corridors<N>,
     optimum: f64,
 }
 
@@ -69,31 +76,41 @@ impl Default for CorridorConfig {
     }
 }
 
-impl<const L: usize> Corridors<L> {
+impl<const N: usize> Corridors<N> {
     /// Empty scratch; `const` so it can be a `static`.
     pub const fn new() -> Self {
         Corridors {
-            from_start: [0.0; L],
-            pred: [0; L],
+            from_start: [0.0; N],
+            pred: [0; N],
         }
     }
 
     /// The backward sweep into `dp` and the forward sweep into `self`.
-    pub fn sweep<'a, const P: usize, const W: usize, const S: usize, const B: usize>(
+    /// [`OptimumError::ScratchTooSmall`] when the grid has more than `N` points.
+    pub fn sweep<
+        'a,
+        const P: usize,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &'a mut self,
-        dp: &'a mut GridOptimum<L>,
+        dp: &'a mut GridOptimum<N>,
         grid: &'a Grid<P, L, W, S, B>,
-    ) -> Result<Swept<'a, P, L, W, S, B>, OptimumError> {
+    ) -> Result<Swept<'a, N, P, L, W, S, B>, OptimumError> {
         let frame = *grid.frame().ok_or(OptimumError::GridNotBuilt)?;
-        dp.sweep(grid, &frame);
-        // Only the live points' entries (ranks below the live count): a host-sized scratch
-        // is mostly never touched.
-        let live = grid.stats().live as usize;
+        dp.sweep(grid, &frame)?;
+        // Only the frame's entries: a host-sized scratch is mostly never touched.
         self.from_start
+            .get_mut(..frame.len() as usize)
+            .ok_or(OptimumError::ScratchTooSmall)?
             .iter_mut()
-            .take(live)
             .for_each(|c| *c = f64::INFINITY);
-        let start = grid.rank(grid.start()).ok_or(OptimumError::Unreachable)?;
+        let start = grid.start();
+        if !grid.is_live(start) {
+            return Err(OptimumError::Unreachable);
+        }
         if let Some(c) = self.from_start.get_mut(start as usize) {
             *c = 0.0;
         }
@@ -116,29 +133,37 @@ impl<const L: usize> Corridors<L> {
     }
 
     /// Forward relaxation of every move out of live `g` (strictly shorter wins, so ties keep
-    /// the lowest source index, then the lowest offset).
-    fn relax_from<const P: usize, const W: usize, const S: usize, const B: usize>(
+    /// the lowest source index, then the lowest offset). Only live points are reached: the
+    /// start is live and a move's target is skipped unless it is.
+    #[inline]
+    fn relax_from<
+        const P: usize,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+    >(
         &mut self,
         grid: &Grid<P, L, W, S, B>,
         g: u32,
     ) {
-        let Some(r) = grid.rank(g) else { return };
         let here = self
             .from_start
-            .get(r as usize)
+            .get(g as usize)
             .copied()
             .unwrap_or(f64::INFINITY);
         if !here.is_finite() {
             return;
         }
         grid.for_each_move(g, |o| {
-            let Some(rt) = grid.rank(grid.target(g, o)) else {
+            let t = grid.target(g, o);
+            if !grid.is_live(t) {
                 return;
-            };
+            }
             let c = here + grid.offsets().exact(o);
             if let (Some(f), Some(p)) = (
-                self.from_start.get_mut(rt as usize),
-                self.pred.get_mut(rt as usize),
+                self.from_start.get_mut(t as usize),
+                self.pred.get_mut(t as usize),
             ) {
                 if c < *f {
                     *f = c;
@@ -149,14 +174,14 @@ impl<const L: usize> Corridors<L> {
     }
 }
 
-impl<const L: usize> Default for Corridors<L> {
+impl<const N: usize> Default for Corridors<N> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>
-    Swept<'_, P, L, W, S, B>
+impl<const N: usize, const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>
+    Swept<'_, N, P, L, W, S, B>
 {
     /// The grid optimum's length.
     pub fn optimum(&self) -> f64 {
@@ -172,8 +197,11 @@ impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: us
 
     /// Length of the best valid path through grid point `g` (`None` if `g` is not live).
     pub fn through(&self, g: u32) -> Option<f64> {
-        let r = self.grid.rank(g)? as usize;
-        Some(self.fw.from_start.get(r)? + self.to_goal.cost.get(r)?)
+        if !self.grid.is_live(g) {
+            return None;
+        }
+        let i = g as usize;
+        Some(self.fw.from_start.get(i)? + self.to_goal.cost.get(i)?)
     }
 
     /// The moves of the best path through live `g`: start to `g` by the forward sweep's
@@ -188,8 +216,10 @@ impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: us
             .map_err(|_| OptimumError::PathTooLong)?;
         let mut at = g;
         for m in (0..plane.min(moves)).rev() {
-            let r = grid.rank(at).ok_or(OptimumError::Unreachable)?;
-            let o = self.fw.pred.get(r as usize).copied().unwrap_or(0);
+            if !grid.is_live(at) {
+                return Err(OptimumError::Unreachable);
+            }
+            let o = self.fw.pred.get(at as usize).copied().unwrap_or(0);
             if let Some(slot) = out.get_mut(m) {
                 *slot = o;
             }
@@ -200,8 +230,10 @@ impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: us
         }
         at = g;
         for m in plane..moves {
-            let r = grid.rank(at).ok_or(OptimumError::Unreachable)?;
-            let o = self.to_goal.choice.get(r as usize).copied().unwrap_or(0);
+            if !grid.is_live(at) {
+                return Err(OptimumError::Unreachable);
+            }
+            let o = self.to_goal.choice.get(at as usize).copied().unwrap_or(0);
             if let Some(slot) = out.get_mut(m) {
                 *slot = o;
             }
@@ -332,7 +364,7 @@ mod tests {
     use crate::params::Heuristic;
     use crate::path::exact_length;
     use crate::reference::{
-        SMALL_LIVE, SMALL_MOVES, SmallGrid, SmallOptimum, SmallPath, paper_scene,
+        SMALL_MOVES, SMALL_POINTS, SmallGrid, SmallOptimum, SmallPath, paper_scene,
     };
 
     extern crate std;
@@ -344,7 +376,7 @@ mod tests {
         g.build(&paper_scene().unwrap(), Heuristic::Ratio).unwrap();
         let mut solo = Box::new(SmallOptimum::new());
         let best: SmallPath = solo.solve(&g).unwrap();
-        let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
+        let mut dp = Box::new(GridOptimum::<SMALL_POINTS>::new());
         let mut fw = Box::new(Corridors::new());
         let swept = fw.sweep(&mut dp, &g).unwrap();
         // The swept scratch gives the optimum's own path, bit for bit.

@@ -32,7 +32,8 @@ pub enum OptimumError {
     Unreachable,
     /// The path has more points than the capacity `M` of the result.
     PathTooLong,
-    /// The scratch of a [`TimedOptimum`] is too small for the live points × the horizon.
+    /// The scratch is too small: a [`GridOptimum`]'s or [`Corridors`]' for the grid's
+    /// points, a [`TimedOptimum`]'s for the live points × the horizon.
     ScratchTooSmall,
     /// A timed origin is not a live point (or is the goal).
     Origin,
@@ -45,7 +46,7 @@ impl fmt::Display for OptimumError {
             OptimumError::Unreachable => write!(f, "the goal is unreachable from the start"),
             OptimumError::PathTooLong => write!(f, "the path exceeds the result capacity"),
             OptimumError::ScratchTooSmall => {
-                write!(f, "the scratch is too small for the horizon")
+                write!(f, "the scratch is too small for the grid or the horizon")
             }
             OptimumError::Origin => write!(f, "the origin is not a live point"),
         }
@@ -54,75 +55,98 @@ impl fmt::Display for OptimumError {
 
 impl core::error::Error for OptimumError {}
 
-/// Scratch storage for the sweep: a cost and a choice per live point (capacity `L`, as the
-/// grid's).
+/// Scratch storage for the sweep: a cost and a choice per grid point (capacity `N`, the
+/// grid's point capacity `P`). Indexed by the dense point itself, not by its live rank: the
+/// sweep then reads a move's target cost with one load instead of a rank (a popcount) per
+/// move, which was a third of the sweep's instructions; the cost is `N − L` unused entries.
 #[derive(Clone, Debug)]
-pub struct GridOptimum<const L: usize> {
-    cost: [f64; L],
-    choice: [u8; L],
+pub struct GridOptimum<const N: usize> {
+    cost: [f64; N],
+    choice: [u8; N],
 }
 
-impl<const L: usize> GridOptimum<L> {
+impl<const N: usize> GridOptimum<N> {
     /// Empty scratch; `const` so it can be a `static`.
     pub const fn new() -> Self {
         GridOptimum {
-            cost: [0.0; L],
-            choice: [0; L],
+            cost: [0.0; N],
+            choice: [0; N],
         }
     }
 
     /// The shortest valid path of `grid` (ties: the lowest offset at each point).
-    pub fn solve<const P: usize, const W: usize, const S: usize, const B: usize, const M: usize>(
+    /// [`OptimumError::ScratchTooSmall`] when the grid has more than `N` points.
+    pub fn solve<
+        const P: usize,
+        const L: usize,
+        const W: usize,
+        const S: usize,
+        const B: usize,
+        const M: usize,
+    >(
         &mut self,
         grid: &Grid<P, L, W, S, B>,
     ) -> Result<GridPath<M>, OptimumError> {
         let frame = *grid.frame().ok_or(OptimumError::GridNotBuilt)?;
         let planes = frame.dims()[0];
-        self.sweep(grid, &frame);
+        self.sweep(grid, &frame)?;
         let start = grid.start();
-        let Some(mut r) = grid.rank(start) else {
+        if !grid.is_live(start) {
             return Err(OptimumError::Unreachable);
-        };
+        }
         let mut moves: Vec<u8, M> = Vec::new();
         let mut at = start;
         for _ in 1..planes {
-            let o = self.choice.get(r as usize).copied().unwrap_or(0);
+            let o = self.choice.get(at as usize).copied().unwrap_or(0);
             moves.push(o).map_err(|_| OptimumError::PathTooLong)?;
             at = grid.target(at, usize::from(o));
-            r = grid.rank(at).ok_or(OptimumError::Unreachable)?;
+            if !grid.is_live(at) {
+                return Err(OptimumError::Unreachable);
+            }
         }
         GridPath::from_moves(grid, &moves).ok_or(OptimumError::PathTooLong)
     }
 
-    /// The backward sweep: the cost to the goal and the best move of every live point.
-    fn sweep<const P: usize, const W: usize, const S: usize, const B: usize>(
+    /// The backward sweep: the cost to the goal and the best move of every live point
+    /// (infinite cost at every other point of the frame).
+    fn sweep<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>(
         &mut self,
         grid: &Grid<P, L, W, S, B>,
         frame: &Frame,
-    ) {
+    ) -> Result<(), OptimumError> {
+        let points = self
+            .cost
+            .get_mut(..frame.len() as usize)
+            .ok_or(OptimumError::ScratchTooSmall)?;
+        points.iter_mut().for_each(|c| *c = f64::INFINITY);
         let goal = grid.goal();
         for i in (0..frame.dims()[0]).rev() {
             for g in frame.plane_range(i) {
-                let Some(r) = grid.rank(g) else { continue };
+                if !grid.is_live(g) {
+                    continue;
+                }
                 let (c, o) = if g == goal {
                     (0.0, 0)
                 } else {
                     self.best_move(grid, g)
                 };
                 if let (Some(cs), Some(ch)) = (
-                    self.cost.get_mut(r as usize),
-                    self.choice.get_mut(r as usize),
+                    self.cost.get_mut(g as usize),
+                    self.choice.get_mut(g as usize),
                 ) {
                     *cs = c;
                     *ch = o;
                 }
             }
         }
+        Ok(())
     }
 
     /// Cheapest feasible move from live `g` (strictly smaller wins, so ties keep the lowest
-    /// offset). Infinite cost when the point has no move, which a live point never has.
-    fn best_move<const P: usize, const W: usize, const S: usize, const B: usize>(
+    /// offset). Infinite cost when the point has no move, which a live point never has; a
+    /// target that is not live costs infinity (the sweep's initial value), so it never wins.
+    #[inline]
+    fn best_move<const P: usize, const L: usize, const W: usize, const S: usize, const B: usize>(
         &self,
         grid: &Grid<P, L, W, S, B>,
         g: u32,
@@ -130,9 +154,8 @@ impl<const L: usize> GridOptimum<L> {
         let mut best = (f64::INFINITY, 0u8);
         grid.for_each_move(g, |o| {
             let t = grid.target(g, o);
-            let Some(rt) = grid.rank(t) else { return };
             let c = grid.offsets().exact(o)
-                + self.cost.get(rt as usize).copied().unwrap_or(f64::INFINITY);
+                + self.cost.get(t as usize).copied().unwrap_or(f64::INFINITY);
             if c < best.0 {
                 best = (c, o as u8);
             }
@@ -141,7 +164,7 @@ impl<const L: usize> GridOptimum<L> {
     }
 }
 
-impl<const L: usize> Default for GridOptimum<L> {
+impl<const N: usize> Default for GridOptimum<N> {
     fn default() -> Self {
         Self::new()
     }
@@ -205,9 +228,9 @@ mod tests {
         let g = open_scene([0., 0., 0.], [6., 0., 0.]);
         let mut dp = Box::new(SmallOptimum::new());
         assert_eq!(
-            dp.solve::<_, _, _, _, 6>(&g).err(),
+            dp.solve::<_, _, _, _, _, 6>(&g).err(),
             Some(OptimumError::PathTooLong)
         );
-        assert!(dp.solve::<_, _, _, _, 7>(&g).is_ok());
+        assert!(dp.solve::<_, _, _, _, _, 7>(&g).is_ok());
     }
 }

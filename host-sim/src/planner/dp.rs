@@ -14,7 +14,7 @@ pub(super) fn dp_corridors<
 >(
     p: &Prepared<P, L, W, S, B>,
 ) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {
-    let scratch = std::mem::size_of::<GridOptimum<L>>() + std::mem::size_of::<Corridors<L>>();
+    let scratch = std::mem::size_of::<GridOptimum<P>>() + std::mem::size_of::<Corridors<P>>();
     on_big_stack(scratch, || corridors_on_this_thread(p))
 }
 
@@ -50,7 +50,7 @@ pub(crate) fn dp_through_paths(
     cap: usize,
 ) -> Result<Vec<Vec<u8>>, CliError> {
     let scratch = std::mem::size_of::<spacearm_core::reference::HostOptimum>()
-        + std::mem::size_of::<Corridors<{ spacearm_core::reference::HOST_LIVE }>>();
+        + std::mem::size_of::<Corridors<{ spacearm_core::reference::HOST_POINTS }>>();
     on_big_stack(scratch, || through_on_this_thread(p, factor, cap))
 }
 
@@ -95,8 +95,8 @@ fn corridors_on_this_thread<
     p: &Prepared<P, L, W, S, B>,
 ) -> Result<(HostPath, Vec<Vec<u8>>), CliError> {
     use spacearm_core::optimum::CorridorConfig;
-    let mut dp = Box::new(GridOptimum::<L>::new());
-    let mut fw = Box::new(Corridors::<L>::new());
+    let mut dp = Box::new(GridOptimum::<P>::new());
+    let mut fw = Box::new(Corridors::<P>::new());
     let refused = |e: spacearm_core::optimum::OptimumError| {
         CliError::input(format!("{}: {e}", p.file.path.display()))
     };

@@ -213,7 +213,7 @@ fn run_inner<const P: usize, const L: usize, const W: usize, const S: usize, con
     let (run, t) = match (req.method, req.kernel) {
         (Algorithm::Optimal, _) => {
             // Allocated (and zeroed) before the clock starts: its time is not the DP's.
-            let mut opt = boxed(GridOptimum::<L>::new)?;
+            let mut opt = boxed(GridOptimum::<P>::new)?;
             let t = Instant::now();
             let path: HostPath = opt
                 .solve(&p.grid)

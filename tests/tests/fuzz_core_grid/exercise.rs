@@ -92,7 +92,7 @@ pub(crate) fn exercise(case: &Case, report: &mut Report) -> Result<(), String> {
         report.count("grid:unreachable");
         return Ok(());
     }
-    let mut dp = Box::new(GridOptimum::<SMALL_LIVE>::new());
+    let mut dp = Box::new(GridOptimum::<SMALL_POINTS>::new());
     if planes as usize > SMALL_MOVES + 1 {
         // More planes than the small capacities hold paths for: typed refusals, not panics.
         let r: Result<SmallPath, _> = dp.solve(&grid);

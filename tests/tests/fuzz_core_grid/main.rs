@@ -21,7 +21,7 @@ use spacearm_core::colony::{ColonyConfig, ColonyError, Fixed, Float, Kernel, Pre
 use spacearm_core::geometry::vec3;
 use spacearm_core::grid::{GridError, Heuristic};
 use spacearm_core::optimum::{GridOptimum, OptimumError};
-use spacearm_core::reference::{SMALL_LIVE, SMALL_MOVES, SmallGrid, SmallPath};
+use spacearm_core::reference::{SMALL_MOVES, SMALL_POINTS, SmallGrid, SmallPath};
 use spacearm_core::scene::{MainAxis, Scene, SceneError, SceneParams};
 use spacearm_tests::fuzz::{self, Budget, NASTY_F64, Report, Rng};
 use spacearm_tests::runs::SmallColonyOf;

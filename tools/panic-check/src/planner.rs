@@ -118,7 +118,7 @@ pub fn planner(input: &PlannerInput, state: &mut PlannerState) -> PlannerOutput 
 
     match state
         .optimum
-        .solve::<_, _, _, _, { spacearm_core::reference::SMALL_MOVES + 1 }>(grid)
+        .solve::<_, _, _, _, _, { spacearm_core::reference::SMALL_MOVES + 1 }>(grid)
     {
         Ok(path) => {
             let path: SmallPath = path;
