@@ -8,8 +8,18 @@ use super::HostArmCosts;
 use crate::error::CliError;
 use crate::planner::{Prepared, Request};
 
-/// Distinct paths met, the history and the best path's iteration.
-pub(super) type ColonyRun = (Vec<Vec<u8>>, Vec<f64>, u32);
+/// One arm colony run.
+pub(super) struct ColonyRun {
+    /// Distinct paths met (every best-so-far, then the last iteration's ants).
+    pub met: Vec<Vec<u8>>,
+    /// The best score after each iteration.
+    pub history: Vec<f64>,
+    /// The best path's iteration.
+    pub best_iteration: u32,
+    /// The run's own result: its best-scored path at the end (what the firmware's
+    /// `PLAN … objective=arm` line reports), empty if it found none.
+    pub best: Vec<u8>,
+}
 
 type ArmColonyOf<K> = spacearm_core::colony::Colony<
     K,
@@ -49,6 +59,10 @@ pub(super) fn arm_colony<K: Kernel>(
             met.push(a.to_vec());
         }
     }
-    let iteration = colony.best().map_or(0, |b| b.iteration);
-    Ok((met, colony.history().to_vec(), iteration))
+    Ok(ColonyRun {
+        best: colony.best().map_or_else(Vec::new, |b| b.moves.to_vec()),
+        best_iteration: colony.best().map_or(0, |b| b.iteration),
+        history: colony.history().to_vec(),
+        met,
+    })
 }

@@ -50,33 +50,43 @@ pub fn arm_points<'s>(
     )
 }
 
+/// Every live point of `p`'s grid (by index, which is by rank) and its entry for the arm
+/// of `ctx`: the host's table and the one the ground sends the board ([`super::ground`]).
+pub fn live_entries(
+    ctx: &ArmContext<'_>,
+    p: &Prepared,
+) -> Result<Vec<(u32, ArmPoint<f64>)>, CliError> {
+    let points =
+        arm_points(ctx).map_err(|e| CliError::input(format!("{}: {e}", p.file.path.display())))?;
+    let live: Vec<u32> = (0..p.stats.points).filter(|&g| p.grid.is_live(g)).collect();
+    Ok(live
+        .par_iter()
+        .map(|&g| {
+            let s = p.grid.world(g);
+            (g, points.at(&Vector3::new(s.x, s.y, s.z)))
+        })
+        .collect())
+}
+
 /// Builds the table of `p`'s grid for the arm of `ctx` (module docs).
 pub fn build_table(ctx: &ArmContext<'_>, p: &Prepared) -> Result<ArmTable, CliError> {
     let t = std::time::Instant::now();
     let bad =
         |e: &dyn std::fmt::Display| CliError::input(format!("{}: {e}", p.file.path.display()));
     let w = &ctx.weights;
-    let points = arm_points(ctx).map_err(|e| bad(&e))?;
-    let live: Vec<u32> = (0..p.stats.points).filter(|&g| p.grid.is_live(g)).collect();
-    let data: Vec<ArmPoint<f64>> = live
-        .par_iter()
-        .map(|&g| {
-            let s = p.grid.world(g);
-            points.at(&Vector3::new(s.x, s.y, s.z))
-        })
-        .collect();
+    let entries = live_entries(ctx, p)?;
     let mut costs = Box::new(HostArmCosts::new());
     costs
         .begin(&p.grid, w.attitude_per_deg * 180.0 / std::f64::consts::PI)
         .map_err(|e| bad(&e))?;
     let (mut unreachable, mut penalised) = (0, 0);
-    for (&g, d) in live.iter().zip(&data) {
+    for (g, d) in &entries {
         match d.class {
             PointClass::Unreachable => unreachable += 1,
             PointClass::Penalised => penalised += 1,
             PointClass::Clear => {}
         }
-        costs.set(&p.grid, g, d.map, d.cost).map_err(|e| bad(&e))?;
+        costs.set(&p.grid, *g, d.map, d.cost).map_err(|e| bad(&e))?;
     }
     Ok(ArmTable {
         costs,

@@ -21,6 +21,7 @@ pub mod additive;
 mod colony;
 pub mod compare;
 pub mod costs;
+pub mod ground;
 mod look;
 pub mod report;
 
@@ -220,6 +221,22 @@ pub struct ArmPlan {
     pub table_ms: f64,
     /// The table.
     pub table: Box<HostArmCosts>,
+    /// The first run's own result (seed `req.seed`), before the tracker's screening.
+    pub colony: Option<ColonyResult>,
+}
+
+/// The arm colony's own result for the request's seed: what the firmware's
+/// `PLAN … objective=arm` line reports (`plan --json`: `arm_planner.colony`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ColonyResult {
+    /// The seed.
+    pub seed: u64,
+    /// Exact length (scene units).
+    pub length: f64,
+    /// The path's hash (the `PLAN` line's).
+    pub hash: u64,
+    /// Waypoints, start and goal included.
+    pub waypoints: usize,
 }
 
 /// Plans `req` on `p` under the arm objective (module docs). The length bound is taken
@@ -229,12 +246,11 @@ pub fn plan_arm(p: &Prepared, req: &Request, ctx: &ArmContext<'_>) -> Result<Arm
     let mut table = build_table(ctx, p)?;
     // The best paths through every live point within the length bound of the grid optimum
     // (the first is the optimum itself): the bound's reference, and short candidates.
-    let corridors = crate::planner::dp_through_paths(p, ctx.weights.length_bound, ARM_CORRIDORS)?;
+    let (corridors, shortest_length) = shortest_paths(p, ctx.weights.length_bound, ARM_CORRIDORS)?;
     let shortest = corridors
         .first()
         .ok_or_else(|| CliError::internal("no grid optimum"))?
         .clone();
-    let shortest_length = spacearm_core::path::exact_length(&p.grid, &shortest);
     let bound = ctx.weights.length_bound * shortest_length;
     table
         .costs
@@ -242,22 +258,24 @@ pub fn plan_arm(p: &Prepared, req: &Request, ctx: &ArmContext<'_>) -> Result<Arm
         .map_err(|e| CliError::internal(e.to_string()))?;
     let t = std::time::Instant::now();
     let mut met: Vec<Vec<u8>> = Vec::new();
-    let (mut history, mut best_iteration) = (Vec::new(), 0);
-    // A portfolio of runs (seeds `seed`, `seed + 1`, ...): the first one's history is reported.
+    let (mut history, mut best_iteration, mut colony_best) = (Vec::new(), 0, Vec::new());
+    // A portfolio of runs (seeds `seed`, `seed + 1`, ...): the first one's history and
+    // result are reported.
     for r in 0..ctx.weights.runs {
         let req = Request {
             seed: req.seed.wrapping_add(r as u64),
             ..*req
         };
-        let (m, h, b) = match (req.method, req.kernel) {
-            (Algorithm::Optimal, _) => (Vec::new(), Vec::new(), 0),
+        let run = match (req.method, req.kernel) {
+            (Algorithm::Optimal, _) => continue,
             (m, KernelKind::Fixed) => arm_colony::<Fixed>(p, m, &req, &table.costs)?,
             (m, KernelKind::Float) => arm_colony::<Float>(p, m, &req, &table.costs)?,
         };
         if r == 0 {
-            (history, best_iteration) = (h, b);
+            (history, best_iteration) = (run.history, run.best_iteration);
+            colony_best = run.best;
         }
-        push_distinct(&mut met, m);
+        push_distinct(&mut met, run.met);
     }
     let weight = ctx.weights.attitude_per_deg * 180.0 / std::f64::consts::PI;
     // The additive DP on the arm score, its arm terms scaled down step by step (shorter
@@ -323,6 +341,12 @@ pub fn plan_arm(p: &Prepared, req: &Request, ctx: &ArmContext<'_>) -> Result<Arm
         .ok_or_else(|| CliError::internal("no candidate path"))?;
     let path = HostPath::from_moves(&p.grid, &chosen.moves)
         .ok_or_else(|| CliError::internal("the chosen path is not a valid grid path"))?;
+    let colony = HostPath::from_moves(&p.grid, &colony_best).map(|path| ColonyResult {
+        seed: req.seed,
+        length: path.length(),
+        hash: path.hash(&p.grid),
+        waypoints: path.points().len(),
+    });
     let millis = t.elapsed().as_secs_f64() * 1e3 + table.build_ms;
     let outcome = outcome_of(p, &path, best_iteration, history, millis);
     Ok(ArmPlan {
@@ -335,7 +359,24 @@ pub fn plan_arm(p: &Prepared, req: &Request, ctx: &ArmContext<'_>) -> Result<Arm
         penalised: table.penalised,
         table_ms: table.build_ms,
         table: table.costs,
+        colony,
     })
+}
+
+/// The best paths through every live point within `bound` × the grid optimum (at most
+/// `max`; the first is the optimum itself) and the optimum's exact length: the reference of
+/// the length bound.
+pub fn shortest_paths(
+    p: &Prepared,
+    bound: f64,
+    max: usize,
+) -> Result<(Vec<Vec<u8>>, f64), CliError> {
+    let corridors = crate::planner::dp_through_paths(p, bound, max)?;
+    let shortest = corridors
+        .first()
+        .ok_or_else(|| CliError::internal("no grid optimum"))?;
+    let length = spacearm_core::path::exact_length(&p.grid, shortest);
+    Ok((corridors, length))
 }
 
 /// Appends the paths of `more` not yet in `met`.
@@ -404,5 +445,12 @@ pub fn planner_json(ap: &ArmPlan, scale: f64) -> serde_json::Value {
         "unreachable_points": ap.unreachable,
         "penalised_points": ap.penalised,
         "table_ms": ap.table_ms,
+        "colony": ap.colony.map(|c| serde_json::json!({
+            "seed": c.seed,
+            "length": c.length,
+            "length_m": c.length * scale,
+            "hash": format!("{:016x}", c.hash),
+            "waypoints": c.waypoints,
+        })),
     })
 }
