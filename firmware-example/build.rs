@@ -7,6 +7,10 @@
 
 use std::{env, fs, path::PathBuf};
 
+#[cfg(feature = "arm")]
+#[path = "build_arm.rs"]
+mod arm;
+
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=memory-mps2-an386.x");
@@ -22,6 +26,18 @@ fn main() {
     };
     let out = PathBuf::from(env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     fs::copy(memory, out.join("memory.x")).expect("copy memory map to OUT_DIR");
-    println!("cargo:rustc-link-search={}", out.display());
     println!("cargo:rustc-cfg={board}");
+    #[cfg(feature = "arm")]
+    if board == "board_mps2_an386" {
+        // The arm image alone gets the board's 4 MiB of RAM: its own memory.x, in a
+        // directory searched before the shared one (linker arguments keep this order).
+        println!("cargo:rerun-if-changed=memory-mps2-an386-arm.x");
+        let dir = out.join("arm");
+        fs::create_dir_all(&dir).expect("create OUT_DIR/arm");
+        fs::copy("memory-mps2-an386-arm.x", dir.join("memory.x")).expect("copy arm memory map");
+        println!("cargo:rustc-link-arg-bin=arm=-L{}", dir.display());
+        arm::generate(&out);
+    }
+    // For the binaries only (a `rustc-link-search` would come before every linker argument).
+    println!("cargo:rustc-link-arg-bins=-L{}", out.display());
 }

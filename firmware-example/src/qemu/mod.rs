@@ -2,6 +2,8 @@
 //! `PLAN`/`SMOOTH` lines, the planner driven directly, the measured segments and the memory
 //! report with its budgets (bare-metal builds only).
 
+#[cfg(all(feature = "arm", board_mps2_an386))]
+pub mod arm;
 pub mod measure;
 pub mod plan;
 pub mod replan;
@@ -72,6 +74,8 @@ pub enum FwError {
     Budget(&'static str, usize, usize),
     /// The smoothed path is longer than the grid path.
     SmoothLonger(u64),
+    /// The arm objective's received data was refused (what).
+    ArmData(&'static str),
 }
 
 impl fmt::Display for FwError {
@@ -96,6 +100,7 @@ impl fmt::Display for FwError {
                 write!(f, "seed {s}: smoothed path longer than the grid path")
             }
             FwError::Budget(what, got, max) => write!(f, "{what} = {got} exceeds budget {max}"),
+            FwError::ArmData(what) => write!(f, "arm data refused: {what}"),
         }
     }
 }
@@ -164,6 +169,17 @@ pub fn memory_report_with(
     flash_budget: usize,
     reference: bool,
 ) -> Result<(), FwError> {
+    memory_report_budgets(planner_state, budget, flash_budget, STACK_BUDGET, reference)
+}
+
+/// [`memory_report_with`] against the stack budget `stack_budget` too.
+pub fn memory_report_budgets(
+    planner_state: usize,
+    budget: usize,
+    flash_budget: usize,
+    stack_budget: usize,
+    reference: bool,
+) -> Result<(), FwError> {
     let m = memory::figures();
     hprintln!(
         "MEM text={} rodata={} data={} bss={} flash_used={} ram_static={} planner_state={}",
@@ -181,7 +197,7 @@ pub fn memory_report_with(
         m.stack_high_water,
         m.stack_region,
         headroom,
-        STACK_BUDGET,
+        stack_budget,
         STACK_HEADROOM_PERCENT
     );
     let over = |what, got: usize, max: usize| {
@@ -205,11 +221,11 @@ pub fn memory_report_with(
         let max = m.stack_region * (100 - STACK_HEADROOM_PERCENT) / 100;
         over("stack high_water", m.stack_high_water, max)?;
     }
-    if m.stack_high_water > STACK_BUDGET {
+    if m.stack_high_water > stack_budget {
         return Err(FwError::Budget(
             "stack high_water",
             m.stack_high_water,
-            STACK_BUDGET,
+            stack_budget,
         ));
     }
     if m.flash_used > flash_budget {

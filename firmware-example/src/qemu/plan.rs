@@ -58,15 +58,21 @@ pub struct Run<'a> {
 /// f64 (the one `host-sim` prints and the hash covers) to 9 decimals, exactly rounded with
 /// integer arithmetic (no `core::fmt` float code).
 pub fn print_plan(run: &Run<'_>, length: f64, hash: u64, points: usize) {
+    print_plan_with(run, length, hash, points, "");
+}
+
+/// [`print_plan`] with `more` (e.g. `" objective=arm"`) at the end of the line.
+pub fn print_plan_with(run: &Run<'_>, length: f64, hash: u64, points: usize, more: &str) {
     hprintln!(
-        "PLAN scene={} seed={} length={} hash={:016x} preset={} algorithm=improved kernel={} waypoints={}",
+        "PLAN scene={} seed={} length={} hash={:016x} preset={} algorithm=improved kernel={} waypoints={}{}",
         run.scene,
         run.seed,
         Decimal9(length),
         hash,
         run.preset.name(),
         run.kernel,
-        points
+        points,
+        more
     );
 }
 

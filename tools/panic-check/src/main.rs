@@ -53,6 +53,7 @@ fn paper_input() -> PlannerInput {
         classic: ColonyConfig::classic(),
         seed: 1,
         steps: 3,
+        arm: ([1e-3; 9], 0.25, 28.6, 26.9),
     }
 }
 

@@ -1,7 +1,7 @@
 //! The planner path: a scene, a grid, the improved and the classic colony, the DP.
 
 use super::{OBSTACLES, VERTICES};
-use spacearm_core::colony::{ColonyConfig, ColonyError};
+use spacearm_core::colony::{ArmCosts, ColonyConfig, ColonyError};
 use spacearm_core::grid::Heuristic;
 use spacearm_core::reference::{SmallColony, SmallFloatColony, SmallGrid, SmallOptimum, SmallPath};
 use spacearm_core::scene::{Scene, SceneParams};
@@ -29,6 +29,9 @@ pub struct PlannerInput {
     pub seed: u64,
     /// How many single steps to take before running to the end.
     pub steps: u32,
+    /// The arm objective's table, the same entry for every live point: map, cost, weight
+    /// per radian, length cap (`colony::ArmCosts`, as the firmware's `arm` image fills it).
+    pub arm: ([f64; 9], f64, f64, f64),
 }
 
 /// The caller-owned planner state (about 150 KB with these capacities).
@@ -38,7 +41,11 @@ pub struct PlannerState {
     fixed: SmallColony,
     float: SmallFloatColony,
     optimum: SmallOptimum,
+    arm: ArmCosts<ARM_LIVE>,
 }
+
+/// Live-point capacity of the workload's arm table (the firmware's `arm` image's).
+pub const ARM_LIVE: usize = 4096;
 
 impl PlannerState {
     /// Empty state.
@@ -49,6 +56,7 @@ impl PlannerState {
             fixed: SmallColony::new(),
             float: SmallFloatColony::new(),
             optimum: SmallOptimum::new(),
+            arm: ArmCosts::new(),
         }
     }
 }
@@ -149,6 +157,34 @@ pub fn planner(input: &PlannerInput, state: &mut PlannerState) -> PlannerOutput 
                 out.improved_hash = p.hash(grid);
             }
             out.world_sum += state.fixed.history().iter().sum::<f64>();
+        }
+        Err(e) => out.errors |= colony_bit(e),
+    }
+
+    // The arm objective: the table filled for the built grid, the fixed colony run under it.
+    let (map, cost, weight, cap) = input.arm;
+    if state.arm.begin(grid, weight).is_err() {
+        out.errors |= 1 << 30;
+    }
+    for g in 0..grid.stats().points {
+        if grid.is_live(g) && state.arm.set(grid, g, map, cost).is_err() {
+            out.errors |= 1 << 31;
+        }
+    }
+    if state.arm.set_length_cap(cap).is_err() {
+        out.errors |= 1 << 29;
+    }
+    match state.fixed.start(grid, &input.improved, input.seed) {
+        Ok(()) => {
+            if let Err(e) = state.fixed.step_arm(grid, &state.arm) {
+                out.errors |= colony_bit(e);
+            }
+            if let Err(e) = state.fixed.run_arm(grid, &state.arm) {
+                out.errors |= colony_bit(e);
+            }
+            if let Some(b) = state.fixed.best() {
+                out.world_sum += b.length;
+            }
         }
         Err(e) => out.errors |= colony_bit(e),
     }
