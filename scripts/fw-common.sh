@@ -18,20 +18,22 @@ fw_resolve() {
 }
 
 # The firmware's binaries (firmware-example/src/bin/), flight first.
-FW_BINS="flight scenario bench f32-reference replan"
+FW_BINS="flight scenario bench f32-reference replan arm"
 
 # fw_elf BIN -> the release ELF of firmware binary BIN (flight, scenario, bench, f32-reference,
-# replan)
+# replan, arm)
 fw_elf() {
     echo "$fw_target_dir/$FW_TARGET/release/$1"
 }
 
 # fw_build BIN [cargo args...] -> builds that release binary for $FW_TARGET (the scenario
-# needs the ground station's half of the protocol: feature `ground`)
+# needs the ground station's half of the protocol: feature `ground`; the arm image its
+# ground-computed table: feature `arm`)
 fw_build() {
     local bin="$1" feats=()
     shift
     [[ "$bin" == scenario ]] && feats=(--features ground)
+    [[ "$bin" == arm ]] && feats=(--features arm)
     (cd "$fw_root" && cargo build -q -p firmware-example --release --target "$FW_TARGET" --bin "$bin" "${feats[@]}" "$@")
 }
 

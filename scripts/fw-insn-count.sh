@@ -11,6 +11,9 @@
 #   --replan:    the replan image (src/bin/replan.rs): the cold timed plan, the warm replan
 #                of the first update and the warm replan of the first update after the
 #                surprise (scenes/moving/crossing-fw.toml).
+#   --arm:       the arm image (src/bin/arm.rs, M4F only): the start solve, the six entries
+#                recomputed on board (tracking::ArmPoints::at, soft f64) and the arm colony's
+#                run (Colony::step_arm, preset paper, seed 1).
 # Prints: INSNS target=<t> kernel=<fixed|f32> segment=<i> what=<w> count=<n>
 #         (calibrate: one line per segment)
 set -euo pipefail
@@ -25,6 +28,7 @@ case "${2:-}" in
     --calibrate) calibrate=1 ;;
     --f32) kernel=f32 ;;
     --replan) kernel=replan ;;
+    --arm) kernel=arm ;;
     *) echo "unknown option '$2'" >&2; exit 2 ;;
 esac
 
@@ -34,6 +38,7 @@ features=()
 [[ $calibrate == 1 ]] && features=(--features insn-calibrate)
 [[ $kernel == f32 ]] && image=f32-reference
 [[ $kernel == replan ]] && image=replan
+[[ $kernel == arm ]] && image=arm
 fw_build "$image" "${features[@]}"
 elf="$(fw_elf "$image")"
 
@@ -58,7 +63,7 @@ if [[ $rc -ne 0 ]]; then
     echo "firmware exited with status $rc" >&2
     exit 1
 fi
-grep -E '^(MEASURED|CALIBRATE|REPLAN scene)' "$out" || true
+grep -E '^(MEASURED|CALIBRATE|REPLAN scene|ARMENTRY|ARMCHECK|PLAN .*objective=arm)' "$out" || true
 grep '^insn_count:' "$log" >&2 || { echo "plugin printed nothing" >&2; exit 1; }
 
 mapfile -t counts < <(sed -n 's/^insn_count: segment=[0-9]* count=\([0-9]*\)$/\1/p' "$log")
@@ -66,6 +71,14 @@ if [[ $kernel == replan ]]; then
     [[ ${#counts[@]} -eq 3 ]] || { echo "expected 3 measured segments, got ${#counts[@]}" >&2; exit 1; }
     what=(cold-plan warm-replan-first warm-replan-after-surprise)
     for i in 0 1 2; do
+        echo "INSNS target=$FW_TARGET kernel=fixed segment=$i what=${what[$i]} count=${counts[$i]}"
+    done
+elif [[ $kernel == arm ]]; then
+    # Segments, as src/bin/arm.rs runs them: 0 the start solve, 1-6 the entries recomputed
+    # on board (ARMENTRY lines, in order), 7 the arm colony's run.
+    [[ ${#counts[@]} -eq 8 ]] || { echo "expected 8 measured segments, got ${#counts[@]}" >&2; exit 1; }
+    what=(start-solve entry-1 entry-2 entry-3 entry-4 entry-5 entry-6 arm-colony-run)
+    for i in 0 1 2 3 4 5 6 7; do
         echo "INSNS target=$FW_TARGET kernel=fixed segment=$i what=${what[$i]} count=${counts[$i]}"
     done
 elif [[ $calibrate == 0 ]]; then

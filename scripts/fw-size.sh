@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Section sizes of the firmware images (llvm-size from rustup's llvm-tools), checked against
-# issue 4's flash budget (whole image <= 128 KiB).
+# issue 4's flash budget (whole image <= 128 KiB; the replan and arm images have their own).
 #
 # Usage: scripts/fw-size.sh [target...]   (default: both targets; every binary)
 # Prints: SIZE target=<t> bin=<b> text=<n> data=<n> bss=<n> flash=<text+data>
@@ -23,6 +23,10 @@ for t in "${targets[@]}"; do
         # (firmware-example/src/qemu/mod.rs, REPLAN_FLASH_BUDGET; stated in the README).
         flash_budget=$((128 * 1024))
         [[ $bin == replan ]] && flash_budget=$((136 * 1024))
+        # The arm image (M4F only; the M3's refuses the objective) carries the ground's arm
+        # table (145 KB) and its table's initial image (164 KB of .data): 512 KiB
+        # (firmware-example/src/bin/arm.rs, ARM_FLASH_BUDGET; stated in the README).
+        [[ $bin == arm ]] && flash_budget=$((512 * 1024))
         echo "SIZE target=$FW_TARGET bin=$bin text=$text data=$data bss=$bss flash=$flash"
         if [[ $flash -gt $flash_budget ]]; then
             echo "  over the flash budget of $flash_budget bytes" >&2

@@ -115,14 +115,17 @@ pub fn check(out: &Output, what: &str) {
     );
 }
 
-/// Builds firmware binary `bin` in release for `target` (the scenario with feature `ground`)
-/// and returns its ELF.
+/// Builds firmware binary `bin` in release for `target` (the scenario with feature `ground`,
+/// the arm image with feature `arm`) and returns its ELF.
 pub fn build_image(target: &Target, bin: &str) -> PathBuf {
     let mut build = cargo();
     build.args(["build", "-q", "--release", "-p", "firmware-example"]);
     build.args(["--target", target.triple, "--bin", bin]);
     if bin == "scenario" {
         build.args(["--features", "ground"]);
+    }
+    if bin == "arm" {
+        build.args(["--features", "arm"]);
     }
     check(
         &build.output().expect("run cargo"),
