@@ -18,7 +18,7 @@ use nalgebra::{Matrix3, Vector3};
 use spacearm_core::kinematics::JointVector;
 use spacearm_core::tracking::{ArmPoint, PointClass};
 
-use super::{ArmContext, costs::live_entries, placed, report::HOLD_S, shortest_paths};
+use super::{costs::live_entries, placed, report::plan_context, shortest_paths};
 use crate::error::CliError;
 use crate::model_file::{LoadedModel, load_model};
 use crate::planner::Prepared;
@@ -73,17 +73,7 @@ impl GroundArm {
         let file = &p.file;
         let workspace = file.workspace.unwrap_or(Workspace::PAPER);
         let (placement, obstacles) = placed(file, &workspace)?;
-        let config = spacearm_core::tracking::TrackerConfig::<f64>::reference();
-        let ctx = ArmContext::new(
-            p,
-            &model.model,
-            &model.shapes,
-            placement,
-            &obstacles,
-            config,
-            HOLD_S,
-            file.arm_weights,
-        )?;
+        let ctx = plan_context(p, &model, placement, &obstacles)?;
         let entries = live_entries(&ctx, p)?;
         let (_, shortest_length) = shortest_paths(p, ctx.weights.length_bound, 1)?;
         let n = entries.len();

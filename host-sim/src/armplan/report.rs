@@ -77,6 +77,26 @@ impl From<ArmWeights> for WeightsJson {
     }
 }
 
+/// The arm context `plan` plans with (and the ground's table is built for): the reference
+/// tracker settings, [`HOLD_S`], the scene's weights.
+pub fn plan_context<'a>(
+    p: &Prepared,
+    model: &'a LoadedModel,
+    placement: spacearm_core::tracking::Placement<f64>,
+    obstacles: &'a [spacearm_core::tracking::Obstacle<f64>],
+) -> Result<ArmContext<'a>, CliError> {
+    ArmContext::new(
+        p,
+        &model.model,
+        &model.shapes,
+        placement,
+        obstacles,
+        TrackerConfig::<f64>::reference(),
+        HOLD_S,
+        p.file.arm_weights,
+    )
+}
+
 /// Plans `req` on `p` under the arm objective with `model`, and the keys of its report.
 pub fn plan_with_report(
     p: &Prepared,
@@ -87,16 +107,7 @@ pub fn plan_with_report(
     let workspace = file.workspace.unwrap_or(Workspace::PAPER);
     let (placement, obstacles) = placed(file, &workspace)?;
     let config = TrackerConfig::<f64>::reference();
-    let ctx = ArmContext::new(
-        p,
-        &model.model,
-        &model.shapes,
-        placement,
-        &obstacles,
-        config,
-        HOLD_S,
-        file.arm_weights,
-    )?;
+    let ctx = plan_context(p, model, placement, &obstacles)?;
     let ap: ArmPlan = plan_arm(p, req, &ctx)?;
     let mut coarse = config;
     coarse.dt = StartConfig::<f64>::reference().look_dt;
