@@ -31,7 +31,7 @@ fw_elf() {
 fw_build() {
     local bin="$1" feats=()
     shift
-    [[ "$bin" == scenario ]] && feats=(--features ground)
+    [[ "$bin" == scenario || "$bin" == replan ]] && feats=(--features ground)
     (cd "$fw_root" && cargo build -q -p firmware-example --release --target "$FW_TARGET" --bin "$bin" "${feats[@]}" "$@")
 }
 

@@ -19,10 +19,12 @@ for t in "${targets[@]}"; do
         # Berkeley format: text (incl. .rodata and vector table), data, bss.
         read -r text data bss _ < <("$size" -B "$(fw_elf "$bin")" | awk 'NR == 2 { print $1, $2, $3 }')
         flash=$((text + data))
-        # The replan image (M4F board: 4 MiB of flash; M3: 256 KiB) has 8 KiB more
+        # The replan image (M4F board: 4 MiB of flash; M3: 256 KiB) has 32 KiB more: both
+        # colonies, the moving test's f32 certificates, and since the mover updates come
+        # over the link the control loop and the protocol too
         # (firmware-example/src/qemu/mod.rs, REPLAN_FLASH_BUDGET; stated in the README).
         flash_budget=$((128 * 1024))
-        [[ $bin == replan ]] && flash_budget=$((136 * 1024))
+        [[ $bin == replan ]] && flash_budget=$((160 * 1024))
         echo "SIZE target=$FW_TARGET bin=$bin text=$text data=$data bss=$bss flash=$flash"
         if [[ $flash -gt $flash_budget ]]; then
             echo "  over the flash budget of $flash_budget bytes" >&2

@@ -42,3 +42,10 @@ const _: () = assert!(OBSTACLE_VERTICES <= spacearm_core::geometry::MAX_VERTICES
 const _: () = assert!(MIN_VERTICES <= OBSTACLE_VERTICES);
 // Counts travel as one byte.
 const _: () = assert!(SCENE_OBSTACLES <= 255 && OBSTACLE_VERTICES <= 255 && PATH_POINTS <= 255);
+
+/// Moving obstacles the replanning loop tracks (SPEC §8; `crate::replan`): the crossing
+/// scenes' two boxes. A mover update carries exactly this many or fewer.
+pub const MOVERS: usize = 2;
+
+/// Faces of one moving obstacle's hull (boxes: 6).
+pub const MOVER_FACES: usize = 6;

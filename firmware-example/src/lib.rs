@@ -32,11 +32,14 @@
 pub mod app;
 pub mod capacity;
 pub mod core_planner;
+#[cfg(feature = "ground")]
+pub mod crossing;
 pub mod decimal;
 pub mod link;
 pub mod paper;
 pub mod planner;
 pub mod protocol;
+pub mod replan_planner;
 
 #[cfg(target_os = "none")]
 pub mod board;

@@ -9,7 +9,7 @@ use core::fmt;
 
 use heapless::Vec;
 
-use crate::protocol::{MAX_WAYPOINTS, MainAxis, PlanRequest, PlanState, SceneMsg};
+use crate::protocol::{MAX_WAYPOINTS, MainAxis, MoverUpdate, PlanRequest, PlanState, SceneMsg};
 
 /// What the control loop needs from a planner: bounded work per call, and its state, which
 /// the loop reports and acts on without keeping a copy.
@@ -30,6 +30,10 @@ pub trait StepPlanner {
     /// Start a plan on the loaded scene; discards any previous result (state
     /// [`PlanState::Planning`]).
     fn start(&mut self, request: &PlanRequest) -> Result<(), Self::Error>;
+    /// The moving obstacles' places and velocities at an update (SPEC §8): a planner that
+    /// replans (`crate::replan_planner::ReplanPlanner`) cuts its plan and starts a replan
+    /// (state [`PlanState::Planning`]); one without moving obstacles refuses.
+    fn update_movers(&mut self, update: &MoverUpdate) -> Result<(), Self::Error>;
     /// Advance planning by one bounded slice; returns `true` when finished (state
     /// [`PlanState::Done`]). A failed slice ends the plan (state [`PlanState::Failed`]).
     fn step(&mut self) -> Result<bool, Self::Error>;
@@ -59,6 +63,8 @@ pub enum DummyError {
     NotRunning,
     /// The scene needs more planes than [`MAX_WAYPOINTS`] - 1, or none.
     BadPlaneCount,
+    /// A mover update: the dummy has no moving obstacles.
+    NoMovers,
 }
 
 impl fmt::Display for DummyError {
@@ -67,6 +73,7 @@ impl fmt::Display for DummyError {
             DummyError::NoScene => "no scene loaded",
             DummyError::NotRunning => "no plan running",
             DummyError::BadPlaneCount => "plane count out of range",
+            DummyError::NoMovers => "no moving obstacles",
         })
     }
 }
@@ -159,6 +166,10 @@ impl StepPlanner for DummyPlanner {
         self.length = 0.0;
         self.state = PlanState::Planning;
         Ok(())
+    }
+
+    fn update_movers(&mut self, _: &MoverUpdate) -> Result<(), DummyError> {
+        Err(DummyError::NoMovers)
     }
 
     fn step(&mut self) -> Result<bool, DummyError> {

@@ -2,12 +2,14 @@
 //! commands and replies from random messages, mutated on the wire or in the body (with the CRC
 //! made right, so the payload parsers see the damage), garbage and over-long runs.
 
+use firmware_example::capacity::MOVERS;
 use firmware_example::paper::paper_scene;
 use firmware_example::protocol::{
-    CommandRef, EncodeScratch, FRAME_CRC, Heuristic, MAX_WIRE, MainAxis, ObstacleMsg,
+    CommandRef, EncodeScratch, FRAME_CRC, Heuristic, MAX_WIRE, MainAxis, MoverUpdate, ObstacleMsg,
     ObstacleUpdate, PlanRequest, PlanState, ReplyRef, SceneMsg, StatusMsg, WaypointsMsg,
     encode_command, encode_reply,
 };
+use spacearm_core::motion::MoverState;
 use spacearm_core::params::{Algorithm, Choice, Preset};
 
 use crate::fuzz::{self, Rng};
@@ -82,6 +84,22 @@ fn obstacle(rng: &mut Rng, template: &ObstacleMsg) -> ObstacleMsg {
     o
 }
 
+fn small_f64(rng: &mut Rng) -> f64 {
+    (rng.below(81) as f64 - 40.0) * *rng.pick(&[1.0, 0.1, 0.25, 1e-9])
+}
+
+/// A random mover update: 0..=MOVERS movers, finite numbers (the mutations make the rest).
+fn mover_update(rng: &mut Rng) -> MoverUpdate {
+    let states: Vec<MoverState> = (0..rng.below(MOVERS + 1))
+        .map(|_| MoverState {
+            shift: [0; 3].map(|_| small_f64(rng)),
+            velocity: [0; 3].map(|_| small_f64(rng)),
+        })
+        .collect();
+    let t = small_f64(rng).abs();
+    MoverUpdate::new_checked(t, &states).expect("finite updates are valid")
+}
+
 fn waypoints(rng: &mut Rng) -> WaypointsMsg {
     let mut w = WaypointsMsg::new();
     w.seed = rng.u64();
@@ -127,9 +145,11 @@ fn message_frame(rng: &mut Rng) -> Vec<u8> {
         index: rng.byte() % 8,
         obstacle: obstacle(rng, &template),
     };
-    let cmd = match rng.below(8) {
+    let movers = mover_update(rng);
+    let cmd = match rng.below(9) {
         0..=2 => CommandRef::SceneUpload(&s),
         3 => CommandRef::ObstacleUpdate(&u),
+        8 => CommandRef::MoverUpdate(&movers),
         4..=6 => CommandRef::StartPlan(PlanRequest {
             seed: rng.u64() % 4,
             algorithm: *rng.pick(Algorithm::ALL),

@@ -121,7 +121,7 @@ pub fn build_image(target: &Target, bin: &str) -> PathBuf {
     let mut build = cargo();
     build.args(["build", "-q", "--release", "-p", "firmware-example"]);
     build.args(["--target", target.triple, "--bin", bin]);
-    if bin == "scenario" {
+    if bin == "scenario" || bin == "replan" {
         build.args(["--features", "ground"]);
     }
     check(

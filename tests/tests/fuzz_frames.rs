@@ -9,7 +9,8 @@
 //!   `decode_in_place` plus the length limit) on every segment between delimiters;
 //! - `decode_command` and `decode_reply`, and every message's own parser applied to the payload
 //!   whatever its type (`SceneUpload` + `SceneMsg::parse_into`, `ObstacleUpdate::parse`,
-//!   `PlanRequest::parse`, the status request, `StatusMsg::parse`, `WaypointsMsg::parse_into`),
+//!   `MoverUpdate::parse` (against an independent reading of its layout), `PlanRequest::parse`,
+//!   the status request, `StatusMsg::parse`, `WaypointsMsg::parse_into`),
 //!   never panic; a refusal leaves the caller's slot exactly as it was (a sentinel value); an
 //!   accepted payload emits back to the same bytes;
 //! - one case in sixteen also goes through the real control loop (`Controller` with the real
@@ -25,8 +26,8 @@ use firmware_example::paper::paper_scene;
 use firmware_example::protocol::scene::SceneUpload;
 use firmware_example::protocol::{
     Command, CommandRef, EncodeScratch, Frame, FrameError, FrameReceiver, Heuristic, MAX_WIRE,
-    ObstacleUpdate, PlanRequest, PlanState, Reply, RxEvent, SceneMsg, StatusMsg, WaypointsMsg,
-    decode_command, decode_reply, encode_command, status,
+    MoverUpdate, ObstacleUpdate, PlanRequest, PlanState, Reply, RxEvent, SceneMsg, StatusMsg,
+    WaypointsMsg, decode_command, decode_reply, encode_command, status,
 };
 use spacearm_tests::frames::{generate, scene};
 use spacearm_tests::fuzz::{self, Budget, Report, Rng};
@@ -55,6 +56,27 @@ fn reference_frames(stream: &[u8]) -> Vec<Result<Vec<u8>, FrameError>> {
         out.push(Err(FrameError::Oversized));
     }
     out
+}
+
+/// The mover update payload as SPEC §8's message reads (`time:f64 n:u8 { 6 f64 } * n`),
+/// decoded here on its own: the time and the six numbers per mover, or `None` when the
+/// length is not exact, the count exceeds the movers, or a number is not finite or the
+/// time negative.
+fn reference_mover_update(p: &[u8]) -> Option<(f64, Vec<f64>)> {
+    let (&n, _) = p.get(8..)?.split_first()?;
+    let n = usize::from(n);
+    if n > firmware_example::capacity::MOVERS || p.len() != 9 + 48 * n {
+        return None;
+    }
+    let f = |at: usize| f64::from_le_bytes(p[at..at + 8].try_into().expect("8 bytes"));
+    let time = f(0);
+    let numbers: Vec<f64> = (0..6 * n).map(|k| f(9 + 8 * k)).collect();
+    (time.is_finite() && time >= 0.0 && numbers.iter().all(|x| x.is_finite()))
+        .then_some((time, numbers))
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
 }
 
 /// Every message parser on one payload: no panic, the slot untouched on refusal, an accepted
@@ -88,6 +110,39 @@ fn check_parsers(payload: &[u8], report: &mut Report) -> Result<(), String> {
         if again[..n] != *payload {
             return Err(format!("obstacle update re-emits differently: {u:?}"));
         }
+    }
+    let reference = reference_mover_update(payload);
+    match MoverUpdate::parse(payload) {
+        Ok(u) => {
+            report.count("parse:movers");
+            let mine = (
+                u.time(),
+                u.movers()
+                    .iter()
+                    .flat_map(|m| [m.shift, m.velocity].concat())
+                    .collect::<Vec<f64>>(),
+            );
+            if reference.as_ref().map(|(t, v)| (t.to_bits(), bits(v)))
+                != Some((mine.0.to_bits(), bits(&mine.1)))
+            {
+                return Err(format!(
+                    "mover update accepted, reference says {reference:?}"
+                ));
+            }
+            let mut again = vec![0u8; payload.len() + 8];
+            let n = u
+                .emit(&mut again)
+                .map_err(|e| format!("re-emit movers: {e}"))?;
+            if again[..n] != *payload {
+                return Err(format!("mover update re-emits differently: {u:?}"));
+            }
+        }
+        Err(_) if reference.is_some() => {
+            return Err(format!(
+                "mover update refused, reference accepts {reference:?}"
+            ));
+        }
+        Err(_) => {}
     }
     if let Ok(r) = PlanRequest::parse(payload) {
         report.count("parse:start");
@@ -183,6 +238,7 @@ fn decode_stream(stream: &[u8], report: &mut Report) -> Result<Tally, String> {
                             Command::SceneUpload => "ok:scene",
                             Command::ObstacleUpdate(_) => "ok:obstacle",
                             Command::StartPlan(_) => "ok:start",
+                            Command::MoverUpdate(_) => "ok:movers",
                             Command::StatusRequest => "ok:status",
                         });
                     }
@@ -317,6 +373,7 @@ fn fuzz_frame_decoders_and_control_loop_never_panic() {
     for what in [
         "parse:scene",
         "parse:obstacle",
+        "parse:movers",
         "parse:start",
         "parse:status",
         "parse:waypoints",

@@ -307,6 +307,13 @@ impl<const N: usize> Closed<N> {
 #[derive(Default)]
 pub struct LogHash(fnv::FnvHasher);
 
+impl Clone for LogHash {
+    /// The same digest so far (FNV-1a's state is its current value).
+    fn clone(&self) -> Self {
+        LogHash(fnv::FnvHasher::with_key(self.finish()))
+    }
+}
+
 impl LogHash {
     /// The digest of nothing.
     pub fn new() -> Self {

@@ -54,6 +54,19 @@ where
                 self.steps = 0;
                 Ok(())
             }
+            Command::MoverUpdate(update) => {
+                if !self.planner.has_scene() {
+                    return Err(CommandError::NoScene);
+                }
+                // A replanning planner starts a replan: its slices are counted afresh.
+                self.planner
+                    .update_movers(&update)
+                    .map_err(|_| CommandError::PlannerRefused)?;
+                if self.planner.state() == PlanState::Planning {
+                    self.steps = 0;
+                }
+                Ok(())
+            }
             Command::StatusRequest => Ok(()),
         }
     }

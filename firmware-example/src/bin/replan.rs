@@ -1,6 +1,7 @@
 //! The replanning scenario (SPEC §8): the paper scene with two drifting boxes, one turning
 //! back without notice, replanned warm every second in closed loop against their true motion
-//! (`firmware_example::qemu::replan`). Prints `REPLAN` lines and the executed motion's
+//! (`firmware_example::qemu::replan`): a loopback ground station sends the obstacles' places
+//! and velocities as mover update frames to the control loop. Prints `REPLAN` lines and the executed motion's
 //! digest, which `tests/tests/firmware_qemu.rs` compares with `host-sim simulate`; the cold
 //! plan and two warm replans are between the instruction-count markers
 //! (`scripts/fw-insn-count.sh m4 --replan`).
@@ -17,8 +18,9 @@ fn main() {
 mod target {
     use cortex_m_rt::entry;
     use firmware_example::core_planner::CorePlanner;
-    use firmware_example::qemu::replan::{self, ReplanState};
+    use firmware_example::qemu::replan::{self, LinkState};
     use firmware_example::qemu::{self, FwError, memory_report_with};
+    use firmware_example::replan_planner::{ReplanPlanner, ReplanState};
 
     type Planner = CorePlanner<spacearm_core::colony::Fixed>;
 
@@ -30,13 +32,22 @@ mod target {
         // stack), handed to `main` as `&'static mut` by cortex-m-rt.
         static mut PLANNER: Planner = Planner::new();
         static mut STATE: ReplanState = ReplanState::new();
-        qemu::image("replan", || run(PLANNER, STATE))
+        static mut LINK: LinkState = LinkState::new();
+        qemu::image("replan", || run(PLANNER, STATE, LINK))
     }
 
-    fn run(planner: &'static mut Planner, state: &'static mut ReplanState) -> Result<(), FwError> {
+    fn run(
+        planner: &'static mut Planner,
+        state: &'static mut ReplanState,
+        link: &'static mut LinkState,
+    ) -> Result<(), FwError> {
         let planner = core::hint::black_box(planner);
-        replan::run(planner, state)?;
-        let bytes = Planner::memory_bytes() + core::mem::size_of::<ReplanState>();
+        replan::run(planner, state, link)?;
+        // The planner's state: the static planner, the timed ants and movers, and the loop
+        // (on the stack); the link's buffers are not counted.
+        let bytes = Planner::memory_bytes()
+            + core::mem::size_of::<ReplanState>()
+            + core::mem::size_of::<ReplanPlanner<'static>>();
         memory_report_with(
             bytes,
             qemu::REPLAN_RAM_BUDGET,

@@ -48,6 +48,7 @@ use heapless::Vec;
 use spacearm_core::colony::{Colony, ColonyConfig, ColonyError};
 use spacearm_core::colony::{Fixed, Kernel};
 use spacearm_core::grid::Heuristic;
+use spacearm_core::motion::MotionError;
 use spacearm_core::reference::{SMALL_ANTS, SMALL_ITERATIONS, SMALL_MOVES, SMALL_POINTS};
 use spacearm_core::reference::{SmallGrid, SmallPath};
 use spacearm_core::scene::SceneError;
@@ -55,7 +56,9 @@ use spacearm_core::smooth::{SmoothError, Smoothed};
 
 use crate::capacity::{PATH_POINTS, PlannerScene, SCENE_OBSTACLES, SMOOTH_WAYPOINTS};
 use crate::planner::StepPlanner;
-use crate::protocol::{Algorithm, MAX_WAYPOINTS, PlanRequest, PlanState, Preset, SceneMsg};
+use crate::protocol::{
+    Algorithm, MAX_WAYPOINTS, MoverUpdate, PlanRequest, PlanState, Preset, SceneMsg,
+};
 
 pub use load::scene_params;
 
@@ -93,6 +96,10 @@ pub enum PlanError {
     NoPlan,
     /// The smoother refused the path (e.g. a scene that is not the loaded one).
     Smooth(SmoothError),
+    /// A mover update to a planner without moving obstacles.
+    NoMovers,
+    /// The moving obstacles or an update were refused (count, time, numbers).
+    Motion(MotionError),
 }
 
 impl fmt::Display for PlanError {
@@ -109,6 +116,8 @@ impl fmt::Display for PlanError {
             PlanError::Colony(e) => write!(f, "colony: {e}"),
             PlanError::NoPlan => f.write_str("no finished plan to smooth"),
             PlanError::Smooth(e) => write!(f, "smoothing: {e}"),
+            PlanError::NoMovers => f.write_str("no moving obstacles"),
+            PlanError::Motion(e) => write!(f, "moving obstacles: {e}"),
         }
     }
 }
@@ -332,6 +341,11 @@ impl<K: Kernel> StepPlanner for CorePlanner<K> {
 
     fn hash(&self) -> Option<u64> {
         Some(self.best_path()?.hash(&self.grid))
+    }
+
+    /// The static planner tracks no moving obstacles (`crate::replan_planner` does).
+    fn update_movers(&mut self, _: &MoverUpdate) -> Result<(), PlanError> {
+        Err(PlanError::NoMovers)
     }
 
     fn state(&self) -> PlanState {

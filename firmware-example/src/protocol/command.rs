@@ -1,6 +1,7 @@
 //! The flight side's receive path: a frame body in, one ground-to-spacecraft command out.
 
 use super::frame::{Frame, msg_type};
+use super::movers::MoverUpdate;
 use super::obstacle::ObstacleUpdate;
 use super::scene::{SceneMsg, SceneUpload};
 use super::start::PlanRequest;
@@ -17,6 +18,8 @@ pub enum Command {
     ObstacleUpdate(ObstacleUpdate),
     /// Start planning the loaded scene.
     StartPlan(PlanRequest),
+    /// The moving obstacles' places and velocities at an update: replan from there.
+    MoverUpdate(MoverUpdate),
     /// Ask for a status reply.
     StatusRequest,
 }
@@ -35,6 +38,7 @@ pub fn decode_command(body: &[u8], scene_slot: &mut SceneMsg) -> Result<Command,
             Ok(Command::SceneUpload)
         }
         msg_type::OBSTACLE_UPDATE => Ok(Command::ObstacleUpdate(ObstacleUpdate::parse(payload)?)),
+        msg_type::MOVER_UPDATE => Ok(Command::MoverUpdate(MoverUpdate::parse(payload)?)),
         msg_type::START_PLAN => Ok(Command::StartPlan(PlanRequest::parse(payload)?)),
         msg_type::STATUS_REQUEST => {
             status::parse_request(payload)?;

@@ -50,6 +50,32 @@ pub fn u64_at(buf: &[u8], field: Field) -> u64 {
     u64::from_le_bytes(get(buf, field))
 }
 
+/// A little-endian IEEE-754 `f64`, any bit pattern.
+#[inline]
+pub fn f64_at(buf: &[u8], field: Field) -> f64 {
+    f64::from_le_bytes(get(buf, field))
+}
+
+/// Three little-endian `f64`s starting at `field.start` (a 24-byte field).
+#[inline]
+pub fn dvec3_at(buf: &[u8], field: Field) -> [f64; 3] {
+    let s = field.start;
+    [
+        f64_at(buf, s..s + 8),
+        f64_at(buf, s + 8..s + 16),
+        f64_at(buf, s + 16..s + 24),
+    ]
+}
+
+/// Writes three little-endian `f64`s at `field.start` (a 24-byte field).
+#[inline]
+pub fn set_dvec3(buf: &mut [u8], field: Field, v: [f64; 3]) {
+    let s = field.start;
+    set(buf, s..s + 8, v[0].to_le_bytes());
+    set(buf, s + 8..s + 16, v[1].to_le_bytes());
+    set(buf, s + 16..s + 24, v[2].to_le_bytes());
+}
+
 /// A little-endian IEEE-754 `f32`, any bit pattern.
 #[inline]
 pub fn f32_at(buf: &[u8], field: Field) -> f32 {

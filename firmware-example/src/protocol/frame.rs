@@ -28,6 +28,8 @@ pub mod msg_type {
     pub const START_PLAN: u8 = 0x03;
     /// Ask for a status reply.
     pub const STATUS_REQUEST: u8 = 0x04;
+    /// The moving obstacles' places and velocities at an update (SPEC §8).
+    pub const MOVER_UPDATE: u8 = 0x05;
     /// Status reply.
     pub const STATUS: u8 = 0x81;
     /// Waypoints reply (a finished plan).

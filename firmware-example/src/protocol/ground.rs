@@ -3,6 +3,7 @@
 //! station) and the tests enable it.
 
 use super::frame::{EncodeScratch, Frame, msg_type};
+use super::movers::MoverUpdate;
 use super::obstacle::ObstacleUpdate;
 use super::scene::SceneMsg;
 use super::start::PlanRequest;
@@ -19,6 +20,8 @@ pub enum CommandRef<'a> {
     ObstacleUpdate(&'a ObstacleUpdate),
     /// Start planning the loaded scene.
     StartPlan(PlanRequest),
+    /// The moving obstacles' places and velocities at an update.
+    MoverUpdate(&'a MoverUpdate),
     /// Ask for a status reply.
     StatusRequest,
 }
@@ -35,6 +38,7 @@ pub fn encode_command(
         CommandRef::SceneUpload(s) => (msg_type::SCENE_UPLOAD, s.emit(payload)?),
         CommandRef::ObstacleUpdate(u) => (msg_type::OBSTACLE_UPDATE, u.emit(payload)?),
         CommandRef::StartPlan(r) => (msg_type::START_PLAN, r.emit(payload)?),
+        CommandRef::MoverUpdate(u) => (msg_type::MOVER_UPDATE, u.emit(payload)?),
         CommandRef::StatusRequest => (msg_type::STATUS_REQUEST, 0),
     };
     scratch.encode(ty, len, out)

@@ -33,6 +33,7 @@
 //! | 0x02 obstacle update | ground -> fw | [`obstacle`] | `index:u8 n_vert:u8 vert:3f * n_vert` (index = count appends) |
 //! | 0x03 start plan | ground -> fw | [`start`] | `seed:u64 algorithm:u8 (0 improved, 1 classic, 2 optimal) preset:u8 (0 paper, 1 tuned)` |
 //! | 0x04 status request | ground -> fw | [`status`] | empty |
+//! | 0x05 mover update | ground -> fw | [`movers`] | `time:f64 (>= 0) n:u8 (<= MOVERS) { shift:3f64 velocity:3f64 } * n` (`f64`: see the module) |
 //! | 0x81 status | fw -> ground | [`status`] | `state:u8 (0 idle, 1 scene, 2 planning, 3 done, 4 failed) last_error:u8 frames_ok:u32 frames_rejected:u32 commands_rejected:u32 steps:u32 overruns:u32 has_len:u8 len:f` |
 //! | 0x82 waypoints | fw -> ground | [`waypoints`] | `seed:u64 length:f hash:u64 n:u8 (<=25) point:3f * n` |
 //!
@@ -48,6 +49,7 @@ pub mod field;
 pub mod frame;
 #[cfg(feature = "ground")]
 pub mod ground;
+pub mod movers;
 pub mod obstacle;
 pub mod receiver;
 pub mod reply;
@@ -61,6 +63,7 @@ pub use error::{EncodeError, FrameError};
 pub use frame::{EncodeScratch, FRAME_CRC, FRAME_OVERHEAD, Frame, msg_type};
 #[cfg(feature = "ground")]
 pub use ground::{CommandRef, Reply, decode_reply, encode_command};
+pub use movers::MoverUpdate;
 pub use obstacle::{ObstacleMsg, ObstacleUpdate};
 pub use receiver::{FrameReceiver, RxEvent};
 pub use reply::{ReplyRef, encode_reply};
@@ -99,7 +102,7 @@ pub const MAX_PAYLOAD: usize = max(
     max(scene::layout::MAX_LEN, waypoints::layout::MAX_LEN),
     max(
         max(status::layout::LEN, start::layout::LEN),
-        obstacle::layout::UPDATE_MAX_LEN,
+        max(obstacle::layout::UPDATE_MAX_LEN, movers::layout::MAX_LEN),
     ),
 );
 /// Largest decoded frame body.

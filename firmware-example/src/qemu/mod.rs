@@ -4,6 +4,7 @@
 
 pub mod measure;
 pub mod plan;
+#[cfg(feature = "ground")]
 pub mod replan;
 
 use core::fmt;
@@ -34,10 +35,13 @@ pub const STACK_HEADROOM_PERCENT: usize = 25;
 /// Flash allowed (issue 4).
 pub const FLASH_BUDGET: usize = 128 * 1024;
 /// Flash allowed in the replan image (issue 18; the M4F board has 4 MiB of flash, the M3's
-/// 256 KiB): 8 KiB over [`FLASH_BUDGET`], an exception stated in the README. With issue 17's
-/// grid build and the moving test's `f32` certificates it is 138,828 B on the M4F; back under
-/// 128 KiB needs the timed and static colonies to share their walk (the image carries both).
-pub const REPLAN_FLASH_BUDGET: usize = FLASH_BUDGET + 8 * 1024;
+/// 256 KiB): 32 KiB over [`FLASH_BUDGET`], an exception stated in the README. With issue 17's
+/// grid build and the moving test's `f32` certificates it was 138,828 B on the M4F (8 KiB
+/// over); since its mover updates come as frames through the control loop it also carries
+/// the controller, the receiver, the command decoders, the reply encoders and its ground's
+/// encoder: 153,392 B. Back under 128 KiB needs the timed and static colonies to share their
+/// walk (the image carries both).
+pub const REPLAN_FLASH_BUDGET: usize = FLASH_BUDGET + 32 * 1024;
 
 /// Why an image failed.
 #[derive(Debug)]

@@ -9,9 +9,9 @@ use firmware_example::core_planner::CorePlanner;
 use firmware_example::link::MemLink;
 use firmware_example::protocol::scene::SceneUpload;
 use firmware_example::protocol::{
-    CommandRef, EncodeScratch, Frame, FrameReceiver, MAX_WIRE, ObstacleUpdate, PlanRequest,
-    ReplyRef, RxEvent, SceneMsg, StatusMsg, WaypointsMsg, decode_command, decode_reply,
-    encode_command, encode_reply, status,
+    CommandRef, EncodeScratch, Frame, FrameReceiver, MAX_WIRE, MoverUpdate, ObstacleUpdate,
+    PlanRequest, ReplyRef, RxEvent, SceneMsg, StatusMsg, WaypointsMsg, decode_command,
+    decode_reply, encode_command, encode_reply, status,
 };
 
 /// Link bytes the workload feeds (opaque to the optimiser).
@@ -71,6 +71,7 @@ pub fn decoders(stream: &[u8; STREAM], state: &mut FirmwareState) -> u64 {
             }
             digest ^= ObstacleUpdate::parse(p).map_or(0, |u| u64::from(u.index));
             digest ^= PlanRequest::parse(p).map_or(0, |r| r.seed);
+            digest ^= MoverUpdate::parse(p).map_or(0, |u| u.time().to_bits());
             digest ^= status::parse_request(p).is_ok() as u64;
             digest ^= StatusMsg::parse(p).map_or(0, |s| u64::from(s.steps));
             digest ^= WaypointsMsg::parse_into(p, &mut state.waypoints).is_ok() as u64;
