@@ -41,6 +41,10 @@ const GROUND_WIRE: usize =
 /// The control loop of the scenario.
 pub type CrossingController<'c, 'p, B> = Controller<'c, ReplanPlanner<'p>, B, &'c mut CrossingLink>;
 
+/// Updates of the shortened run (the `replan` image with feature `replan-short`: the
+/// Cortex-M3's check in CI).
+pub const SHORT_UPDATES: u32 = 2;
+
 /// The seed and `[aco] iterations` of `crossing-fw.toml`.
 pub const SEED: u64 = 1;
 const COLD_ITERATIONS: u16 = 30;
@@ -228,15 +232,17 @@ fn run_until_ready<B: OutputPin>(
     }
 }
 
-/// The closed loop (the ground observing [`tracks`]): the update at `t = 0`, the start (the cold plan), then an update every
-/// period until the arm is on its last move or the time limit (ten times the straight
-/// line's time plus ten periods, host-sim's). The run's end is read from the planner
-/// (`ReplanPlanner::executed`).
+/// The closed loop (the ground observing [`tracks`]): the update at `t = 0`, the start (the
+/// cold plan), then an update every period until the arm is on its last move, the time limit
+/// (ten times the straight line's time plus ten periods, host-sim's) or update `last` (a
+/// shortened run: the executed motion then ends with the rest of the current plan). The
+/// run's end is read from the planner (`ReplanPlanner::executed`).
 #[inline(never)]
 pub fn run<B: OutputPin, H: Hooks>(
     ctl: &mut CrossingController<'_, '_, B>,
     ground: &mut Ground,
     hooks: &mut H,
+    last: u32,
 ) -> Result<(), RunError> {
     let grid = ctl.planner().grid();
     let straight = (grid.world(grid.goal()) - grid.world(grid.start())).norm();
@@ -251,7 +257,7 @@ pub fn run<B: OutputPin, H: Hooks>(
     run_until_ready(ctl, u32::from(COLD_ITERATIONS) + 1)?;
     hooks.end(0);
     hooks.cold(ctl.planner().outcome() == Some(Outcome::Cold(true)));
-    for n in 1..=limit as u32 {
+    for n in 1..=(limit as u32).min(last) {
         let t = f64::from(n) * PERIOD;
         hooks.begin(n);
         ground.update(ctl.link_mut(), t)?;

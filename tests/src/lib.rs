@@ -36,6 +36,7 @@ pub mod cli;
 pub mod evaluate;
 pub mod frames;
 pub mod fuzz;
+pub mod fw_replan;
 mod graph;
 mod hull_ref;
 pub mod kinematics_ref;

@@ -118,11 +118,20 @@ pub fn check(out: &Output, what: &str) {
 /// Builds firmware binary `bin` in release for `target` (the scenario with feature `ground`)
 /// and returns its ELF.
 pub fn build_image(target: &Target, bin: &str) -> PathBuf {
+    build_image_with(target, bin, &[])
+}
+
+/// [`build_image`] with extra cargo features of `firmware-example` (e.g. `replan-short`).
+pub fn build_image_with(target: &Target, bin: &str, features: &[&str]) -> PathBuf {
     let mut build = cargo();
     build.args(["build", "-q", "--release", "-p", "firmware-example"]);
     build.args(["--target", target.triple, "--bin", bin]);
+    let mut feats: Vec<&str> = features.to_vec();
     if bin == "scenario" || bin == "replan" {
-        build.args(["--features", "ground"]);
+        feats.push("ground");
+    }
+    if !feats.is_empty() {
+        build.args(["--features", &feats.join(",")]);
     }
     check(
         &build.output().expect("run cargo"),

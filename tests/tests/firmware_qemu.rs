@@ -27,8 +27,8 @@ use std::time::Instant;
 
 use spacearm_core::smooth::{SmoothConfig, Smoothed, smooth};
 use spacearm_tests::qemu::{
-    HostPlan, TARGETS, available, build_host_sim, build_image, fields, host_plan, root,
-    run_semihosting,
+    HostPlan, TARGETS, available, build_host_sim, build_image, build_image_with, fields, host_plan,
+    root, run_semihosting,
 };
 
 /// Image, its `kernel=`, its PLAN lines (each followed by a SMOOTH line), its MEASURED runs.
@@ -209,8 +209,8 @@ fn firmware_results_match_host_sim_and_the_expected_output_on_both_targets() {
 /// moving obstacles with a surprise, replanned warm every second on the target, must execute
 /// `host-sim simulate scenes/moving/crossing-fw.toml`'s motion bit for bit (its digest covers
 /// every executed waypoint's times and coordinates), and its lines must equal
-/// `firmware-example/expected/replan.txt`. (The M3 image, `cargo fw-replan-m3`, is left out
-/// of CI for time: the run takes about a minute of QEMU per target.)
+/// `firmware-example/expected/replan.txt`. (The whole M3 run, `cargo fw-replan-m3`, takes
+/// about 80 s of QEMU: the M3 runs the shortened scenario below.)
 #[test]
 fn the_replan_image_executes_host_sims_motion_on_the_m4f() {
     if !available("firmware_qemu") {
@@ -258,4 +258,45 @@ fn the_replan_image_executes_host_sims_motion_on_the_m4f() {
     assert_eq!(f["held"], host["held"].to_string());
     assert!(lines.iter().any(|l| l.contains("no safe plan: holding")));
     eprintln!("firmware_qemu: replan on the M4F executes host-sim's motion ({summary})");
+}
+
+/// The replanning scenario on the Cortex-M3 (no FPU: every `f32` certificate and `f64` test in
+/// software), shortened to the cold plan and the updates of 1 s and 2 s (`replan-short`;
+/// the whole run is about 80 s of QEMU): its executed motion, the committed part and the rest
+/// of the current plan, must be the host's for the same shortened run over the link
+/// (`spacearm_tests::fw_replan`, whose whole run `tests/tests/replan_link.rs` checks
+/// against `host-sim simulate`).
+#[test]
+fn the_shortened_replan_image_executes_the_hosts_motion_on_the_m3() {
+    if !available("firmware_qemu") {
+        return;
+    }
+    let t0 = Instant::now();
+    let target = &TARGETS[1];
+    let elf = build_image_with(target, "replan", &["replan-short"]);
+    let (code, out) = run_semihosting(&elf, target);
+    assert_eq!(
+        code,
+        Some(0),
+        "replan (M3): exit status {code:?}, output:\n{out}"
+    );
+    let summary = out
+        .lines()
+        .find(|l| l.starts_with("REPLAN ") && l.contains(" executed_hash="))
+        .expect("a summary line");
+    let f = fields(summary);
+    let host =
+        spacearm_tests::fw_replan::crossing_on_host(firmware_example::crossing::SHORT_UPDATES);
+    assert_eq!(f["executed_hash"], format!("{:016x}", host.hash));
+    assert_eq!(f["replans"], host.stats.replans.to_string());
+    assert_eq!(
+        f["replans"],
+        firmware_example::crossing::SHORT_UPDATES.to_string()
+    );
+    assert_eq!(f["held"], host.stats.held.to_string());
+    assert_eq!(f["unfinished"], "0");
+    eprintln!(
+        "firmware_qemu: the shortened replan on the M3 executes the host's motion ({summary}) in {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
 }

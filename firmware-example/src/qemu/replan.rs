@@ -25,6 +25,11 @@ use crate::replan_planner::{Outcome, ReplanPlanner, ReplanState};
 
 /// The update after which segment 2 is measured: the first after the change at 22 s.
 const SURPRISE_UPDATE: u32 = 23;
+/// The last update sent: all of them, or with `replan-short` the one of t = 2 s.
+#[cfg(not(feature = "replan-short"))]
+const LAST_UPDATE: u32 = u32::MAX;
+#[cfg(feature = "replan-short")]
+const LAST_UPDATE: u32 = crossing::SHORT_UPDATES;
 
 /// What the loop needs besides the planner and its state: the controller's buffers, the
 /// link and the ground's encoder (about 4 KB, in statics).
@@ -125,7 +130,7 @@ fn closed_loop(
     crossing::bind(&mut replan).map_err(FwError::Planner)?;
     let mut ctl = Controller::new(&mut replan, &mut link.bufs, NoBusyPin, &mut link.link);
     let mut lines = Lines { measured: false };
-    crossing::run(&mut ctl, &mut link.ground, &mut lines).map_err(fail)?;
+    crossing::run(&mut ctl, &mut link.ground, &mut lines, LAST_UPDATE).map_err(fail)?;
     summary(ctl.planner())
 }
 
@@ -156,7 +161,7 @@ fn summary(planner: &ReplanPlanner<'_>) -> Result<(), FwError> {
         planner.unfinished(),
         hash
     );
-    if reached {
+    if reached || LAST_UPDATE != u32::MAX {
         Ok(())
     } else {
         Err(FwError::PlanFailed(crossing::SEED))
