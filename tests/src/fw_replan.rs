@@ -49,6 +49,19 @@ impl Hooks for Count {
     }
 }
 
+/// `host-sim simulate scenes/moving/crossing-fw.toml --json` with the binary `host_sim`.
+pub fn host_sim_crossing(host_sim: &std::path::Path) -> serde_json::Value {
+    let scene = crate::qemu::root().join("scenes/moving/crossing-fw.toml");
+    let out = std::process::Command::new(host_sim)
+        .arg("simulate")
+        .arg(&scene)
+        .arg("--json")
+        .output()
+        .expect("run host-sim");
+    assert!(out.status.success(), "host-sim simulate failed");
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
 /// `crossing-fw` over the link on the host, up to update `last` (`u32::MAX`: all).
 pub fn crossing_on_host(last: u32) -> HostRun {
     let mut core = Box::new(CorePlanner::new());

@@ -216,16 +216,7 @@ fn the_replan_image_executes_host_sims_motion_on_the_m4f() {
     if !available("firmware_qemu") {
         return;
     }
-    let host_sim = build_host_sim();
-    let scene = root().join("scenes/moving/crossing-fw.toml");
-    let out = std::process::Command::new(&host_sim)
-        .arg("simulate")
-        .arg(&scene)
-        .arg("--json")
-        .output()
-        .expect("run host-sim");
-    assert!(out.status.success(), "host-sim simulate failed");
-    let host: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let host = spacearm_tests::fw_replan::host_sim_crossing(&build_host_sim());
     let target = &TARGETS[0];
     let elf = build_image(target, "replan");
     let (code, out) = run_semihosting(&elf, target);

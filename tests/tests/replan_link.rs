@@ -8,21 +8,12 @@
 //! coordinates), with the same counts. `tests/tests/firmware_qemu.rs` checks the same on the
 //! M4F in QEMU; this check runs in seconds.
 
-use spacearm_tests::cli::{host_sim_release, root};
-use spacearm_tests::fw_replan::crossing_on_host;
-use std::process::Command;
+use spacearm_tests::cli::host_sim_release;
+use spacearm_tests::fw_replan::{crossing_on_host, host_sim_crossing};
 
 #[test]
 fn the_link_loop_executes_host_sims_motion_on_the_crossing_scene() {
-    let scene = root().join("scenes/moving/crossing-fw.toml");
-    let out = Command::new(host_sim_release())
-        .arg("simulate")
-        .arg(&scene)
-        .arg("--json")
-        .output()
-        .expect("run host-sim");
-    assert!(out.status.success(), "host-sim simulate failed");
-    let host: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let host = host_sim_crossing(host_sim_release());
 
     let run = crossing_on_host(u32::MAX);
     let s = run.stats;
