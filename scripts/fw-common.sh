@@ -32,7 +32,7 @@ fw_elf() {
 fw_build() {
     local bin="$1" feats=()
     shift
-    [[ "$bin" == scenario ]] && feats=(--features ground)
+    [[ "$bin" == scenario || "$bin" == replan ]] && feats=(--features ground)
     [[ "$bin" == arm ]] && feats=(--features arm)
     (cd "$fw_root" && cargo build -q -p firmware-example --release --target "$FW_TARGET" --bin "$bin" "${feats[@]}" "$@")
 }

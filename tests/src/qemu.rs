@@ -118,11 +118,20 @@ pub fn check(out: &Output, what: &str) {
 /// Builds firmware binary `bin` in release for `target` (the scenario with feature `ground`,
 /// the arm image with feature `arm`) and returns its ELF.
 pub fn build_image(target: &Target, bin: &str) -> PathBuf {
+    build_image_with(target, bin, &[])
+}
+
+/// [`build_image`] with extra cargo features of `firmware-example` (e.g. `replan-short`).
+pub fn build_image_with(target: &Target, bin: &str, features: &[&str]) -> PathBuf {
     let mut build = cargo();
     build.args(["build", "-q", "--release", "-p", "firmware-example"]);
     build.args(["--target", target.triple, "--bin", bin]);
-    if bin == "scenario" {
-        build.args(["--features", "ground"]);
+    let mut feats: Vec<&str> = features.to_vec();
+    if bin == "scenario" || bin == "replan" {
+        feats.push("ground");
+    }
+    if !feats.is_empty() {
+        build.args(["--features", &feats.join(",")]);
     }
     if bin == "arm" {
         build.args(["--features", "arm"]);
