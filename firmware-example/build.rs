@@ -4,11 +4,19 @@
 //! `memory.x` (copied to `OUT_DIR`, where cortex-m-rt's `link.x` finds it). The
 //! board is also exposed as a cfg so the binary can name it and pick its clock.
 //! Host builds (tests, `cargo build --workspace`) need neither.
+//!
+//! It also compiles the extra scenes of `SPACEARM_FW_SCENES` in (`build/scenes.rs`), on
+//! every target, so that the host tests see the same list as the images.
 
 use std::{env, fs, path::PathBuf};
 
+#[path = "build/scenes.rs"]
+mod scenes;
+
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-changed=build/scenes.rs");
+    extra_scenes();
     println!("cargo:rerun-if-changed=memory-mps2-an386.x");
     println!("cargo:rerun-if-changed=memory-lm3s6965.x");
     println!("cargo:rustc-check-cfg=cfg(board_mps2_an386)");
@@ -24,4 +32,26 @@ fn main() {
     fs::copy(memory, out.join("memory.x")).expect("copy memory map to OUT_DIR");
     println!("cargo:rustc-link-search={}", out.display());
     println!("cargo:rustc-cfg={board}");
+}
+
+/// Writes `$OUT_DIR/extra_scenes.rs` from `SPACEARM_FW_SCENES`; a scene that cannot be read
+/// or does not fit the firmware is a build error.
+fn extra_scenes() {
+    println!("cargo:rerun-if-env-changed={}", scenes::VAR);
+    let list = env::var(scenes::VAR).unwrap_or_default();
+    let manifest = PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets it"));
+    let root = manifest.parent().map(PathBuf::from).unwrap_or(manifest);
+    let (source, paths) = match scenes::generate(&list, &root) {
+        Ok(done) => done,
+        Err(why) => {
+            // Cargo fails the build with this message.
+            println!("cargo::error={why}");
+            return;
+        }
+    };
+    for p in paths {
+        println!("cargo:rerun-if-changed={}", p.display());
+    }
+    let out = PathBuf::from(env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
+    fs::write(out.join("extra_scenes.rs"), source).expect("write extra_scenes.rs");
 }

@@ -8,7 +8,7 @@ use crate::colony::{Colony, Fixed, Float};
 use crate::grid::{Grid, WIDE_SLOTS, words_for};
 use crate::optimum::GridOptimum;
 use crate::path::GridPath;
-use crate::scene::{MainAxis, Scene, SceneError, SceneParams};
+use crate::scene::{MainAxis, Scene, SceneError, SceneParams, faces_for};
 
 /// The paper scene's grid and endpoints (bounds, spacing, window and clearance are the
 /// project's reference choice; S and G are the paper's).
@@ -71,8 +71,14 @@ pub const HOST_ANTS: usize = 64;
 pub const SMALL_ITERATIONS: usize = 128;
 /// Obstacles of the smallest preset (the paper scene has 3): a [`SmallScene`] is no larger
 /// than a [`SmallColony`], so a firmware can keep the scene in the colony's storage while no
-/// colony runs (a unit test checks it).
+/// colony runs (a unit test checks it). The firmware and its link take this capacity from
+/// here.
 pub const SMALL_OBSTACLES: usize = 4;
+/// Vertices of one obstacle of the smallest preset (the paper's frustums have 8).
+pub const SMALL_VERTICES: usize = 8;
+/// Faces of one obstacle of the smallest preset: the most a hull of [`SMALL_VERTICES`]
+/// vertices can have (12 for 8), not the host's default for 16-vertex hulls (28).
+pub const SMALL_FACES: usize = faces_for(SMALL_VERTICES);
 
 /// Grid points of the host preset.
 pub const HOST_POINTS: usize = 65_536;
@@ -97,8 +103,9 @@ pub const LARGE_WORDS: usize = words_for(LARGE_POINTS);
 /// [7, 7] (225) or [5, 10] (231).
 pub const LARGE_MASK_BYTES: usize = 29;
 
-/// A scene sized for a microcontroller.
-pub type SmallScene = Scene<SMALL_OBSTACLES>;
+/// A scene sized for a microcontroller: [`SMALL_OBSTACLES`] obstacles of at most
+/// [`SMALL_VERTICES`] vertices and [`SMALL_FACES`] faces.
+pub type SmallScene = Scene<SMALL_OBSTACLES, SMALL_VERTICES, SMALL_FACES>;
 /// A grid sized for the paper scene on a microcontroller.
 pub type SmallGrid = Grid<SMALL_POINTS, SMALL_LIVE, { words_for(SMALL_POINTS) }>;
 /// The fixed-point colony for [`SmallGrid`].
@@ -129,6 +136,39 @@ pub type HostOptimum = GridOptimum<HOST_LIVE>;
 /// A path on [`HostGrid`].
 pub type HostPath = GridPath<{ HOST_MOVES + 1 }>;
 
+/// What one more unit of a capacity costs in the small preset's types, in bytes: the
+/// difference of the sizes of two instantiations that differ in that capacity alone, so it is
+/// measured (on the target it is compiled for), not estimated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CapacityCost {
+    /// [`SmallGrid`] bytes per 32 grid points: η (`u16` each) and one live-bitmap word with
+    /// its rank.
+    pub grid_per_32_points: usize,
+    /// [`SmallGrid`] bytes per live point: its move mask.
+    pub grid_per_live_point: usize,
+    /// [`SmallColony`] bytes per 32 grid points: τ.
+    pub colony_per_32_points: usize,
+    /// [`SmallScene`] bytes per obstacle: its hull (vertices, faces, box) and its inflated
+    /// solid.
+    pub scene_per_obstacle: usize,
+}
+
+/// The [`CapacityCost`] of the small preset (`SmallGrid`, `SmallColony`, `SmallScene`).
+pub const fn small_capacity_cost() -> CapacityCost {
+    use core::mem::size_of;
+    const MORE: usize = SMALL_POINTS + 32;
+    type MorePoints = Grid<MORE, SMALL_LIVE, { words_for(MORE) }>;
+    type MoreLive = Grid<SMALL_POINTS, { SMALL_LIVE + 8 }, { words_for(SMALL_POINTS) }>;
+    type MoreTau = Colony<Fixed, MORE, SMALL_MOVES, SMALL_ANTS, SMALL_ITERATIONS>;
+    type MoreObstacles = Scene<{ SMALL_OBSTACLES + 1 }, SMALL_VERTICES, SMALL_FACES>;
+    CapacityCost {
+        grid_per_32_points: size_of::<MorePoints>() - size_of::<SmallGrid>(),
+        grid_per_live_point: (size_of::<MoreLive>() - size_of::<SmallGrid>()) / 8,
+        colony_per_32_points: size_of::<MoreTau>() - size_of::<SmallColony>(),
+        scene_per_obstacle: size_of::<MoreObstacles>() - size_of::<SmallScene>(),
+    }
+}
+
 /// The paper scene, validated.
 pub fn paper_scene() -> Result<Scene, SceneError> {
     let [a, b, c] = &PAPER_OBSTACLES;
@@ -153,7 +193,30 @@ pub(crate) mod testing {
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
+
+    /// The measured costs are what the layouts say: η `u16` + a bitmap and a rank word per 32
+    /// points, 7 mask bytes per live point, τ `u16` per point, and an obstacle is its hull's
+    /// vertices, two sets of faces (`f64` planes) and boxes, plus the vectors' lengths.
+    #[test]
+    fn capacity_costs_are_the_layouts() {
+        let c = small_capacity_cost();
+        std::println!("{c:?}");
+        assert_eq!(c.grid_per_32_points, 32 * 2 + 4 + 4);
+        assert_eq!(c.grid_per_live_point, 7);
+        assert_eq!(c.colony_per_32_points, 32 * 2);
+        let vec_len = core::mem::size_of::<usize>();
+        let solid = SMALL_FACES * 32 + vec_len + 48;
+        let shape = SMALL_VERTICES * 24 + vec_len + solid;
+        assert_eq!(c.scene_per_obstacle, shape + solid);
+        // The host's default obstacle (16 vertices, 28 faces), by the same layout.
+        use crate::geometry::{MAX_FACES, MAX_VERTICES};
+        let host = core::mem::size_of::<crate::scene::Obstacle>();
+        std::println!("host obstacle {host} B");
+        let solid = MAX_FACES * 32 + vec_len + 48;
+        assert_eq!(host, MAX_VERTICES * 24 + vec_len + solid + solid);
+    }
 
     #[test]
     fn a_small_scene_fits_the_storage_of_a_small_colony() {

@@ -1,23 +1,25 @@
 //! The firmware planner's capacities: how much one scene, one obstacle and one plan may hold
-//! on the target. The link protocol takes its limits from here ([`crate::protocol`]), so a
-//! frame the link accepts always fits the planner, and raising a capacity is one edit.
+//! on the target. Each is the core's small preset's (`spacearm_core::reference`: the types
+//! [`SmallScene`], `SmallGrid`, `SmallPath` state them), and the link protocol takes its
+//! limits from here ([`crate::protocol`]), so a frame the link accepts always fits the
+//! planner, and raising a capacity is one edit, in the core.
 
-use spacearm_core::reference::SMALL_MOVES;
-use spacearm_core::scene::{Scene, faces_for};
+use spacearm_core::reference::SmallScene;
+use spacearm_core::reference::{SMALL_FACES, SMALL_MOVES, SMALL_OBSTACLES, SMALL_VERTICES};
+use spacearm_core::scene::Scene;
 
-/// Obstacles in one scene. A core [`Scene`] of this many obstacles must fit in the planner's
-/// work slot beside nothing else (it takes the colony's place while a scene loads, see
-/// [`crate::core_planner`]): 4 of [`OBSTACLE_VERTICES`] vertices.
-pub const SCENE_OBSTACLES: usize = 4;
+/// Obstacles in one scene: the core's [`SMALL_OBSTACLES`]. A core scene of this many
+/// obstacles must fit in the planner's work slot beside nothing else (it takes the colony's
+/// place while a scene loads, see [`crate::core_planner`]).
+pub const SCENE_OBSTACLES: usize = SMALL_OBSTACLES;
 
-/// Vertices of one obstacle as uploaded (the paper's frustums have 8). The planner widens them
-/// to `f64` on the stack, this many per obstacle; the core's scene holds this many.
-pub const OBSTACLE_VERTICES: usize = 8;
+/// Vertices of one obstacle as uploaded: the core's [`SMALL_VERTICES`]. The planner widens
+/// them to `f64` on the stack, this many per obstacle; the core's scene holds this many.
+pub const OBSTACLE_VERTICES: usize = SMALL_VERTICES;
 
-/// Faces of one obstacle's hull: the most a hull of [`OBSTACLE_VERTICES`] vertices can have
-/// (12 for 8), not the core's default for 16-vertex hulls (28): about 1.2 KB less per
-/// obstacle in the scene, and less stack in the grid build's per-obstacle `f32` faces.
-pub const OBSTACLE_FACES: usize = faces_for(OBSTACLE_VERTICES);
+/// Faces of one obstacle's hull: the core's [`SMALL_FACES`], the most a hull of
+/// [`OBSTACLE_VERTICES`] vertices can have (12 for 8; the host's 16-vertex hulls keep 28).
+pub const OBSTACLE_FACES: usize = SMALL_FACES;
 
 /// Fewest vertices of one obstacle: a convex hull needs at least a tetrahedron.
 pub const MIN_VERTICES: usize = 4;
@@ -31,8 +33,8 @@ pub const PATH_POINTS: usize = SMALL_MOVES + 1;
 /// host's; `tests/tests/firmware_qemu.rs` checks it against the core on the host).
 pub const SMOOTH_WAYPOINTS: usize = 32;
 
-/// The core scene the planner holds.
-pub type PlannerScene = Scene<SCENE_OBSTACLES, OBSTACLE_VERTICES, OBSTACLE_FACES>;
+/// The core scene the planner holds: the core's [`SmallScene`].
+pub type PlannerScene = SmallScene;
 
 /// The core scene of one obstacle with which the planner validates an upload.
 pub type ProbeScene = Scene<1, OBSTACLE_VERTICES, OBSTACLE_FACES>;

@@ -15,6 +15,7 @@
 //!   [`core_planner::CorePlanner`] is the real one (`spacearm-core`'s grid and colony, all
 //!   state in one static value), [`planner::DummyPlanner`] a test double.
 //! * [`capacity`] — the planner's capacities, which the link takes its limits from.
+//! * [`scenes`] — the extra scenes of `SPACEARM_FW_SCENES`, compiled in by `build.rs`.
 //! * [`decimal`] — `f64` printing and `f32` widening without `core::fmt`'s float code.
 //! * [`link::MemLink`] — an in-memory byte link (the scenario's loopback ground station).
 //! * `board` (bare-metal only) — one module per QEMU machine, SysTick clock, semihosting
@@ -37,6 +38,7 @@ pub mod link;
 pub mod paper;
 pub mod planner;
 pub mod protocol;
+pub mod scenes;
 
 #[cfg(target_os = "none")]
 pub mod board;

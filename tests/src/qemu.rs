@@ -118,17 +118,31 @@ pub fn check(out: &Output, what: &str) {
 /// Builds firmware binary `bin` in release for `target` (the scenario with feature `ground`)
 /// and returns its ELF.
 pub fn build_image(target: &Target, bin: &str) -> PathBuf {
+    build_image_in(target, bin, &target_dir(), None)
+}
+
+/// [`build_image`] into target directory `dir`, with `SPACEARM_FW_SCENES` set to `scenes`
+/// when given (its own directory, so that the images built without it are not rebuilt).
+pub fn build_image_in(target: &Target, bin: &str, dir: &Path, scenes: Option<&str>) -> PathBuf {
+    let out = image_build(target, bin, dir, scenes);
+    check(&out, &format!("build {bin} for {}", target.triple));
+    dir.join(target.triple).join("release").join(bin)
+}
+
+/// The cargo build of [`build_image_in`], whatever its outcome.
+pub fn image_build(target: &Target, bin: &str, dir: &Path, scenes: Option<&str>) -> Output {
     let mut build = cargo();
+    build.env("CARGO_TARGET_DIR", dir);
     build.args(["build", "-q", "--release", "-p", "firmware-example"]);
     build.args(["--target", target.triple, "--bin", bin]);
     if bin == "scenario" {
         build.args(["--features", "ground"]);
     }
-    check(
-        &build.output().expect("run cargo"),
-        &format!("build {bin} for {}", target.triple),
-    );
-    target_dir().join(target.triple).join("release").join(bin)
+    match scenes {
+        Some(s) => build.env("SPACEARM_FW_SCENES", s),
+        None => build.env_remove("SPACEARM_FW_SCENES"),
+    };
+    build.output().expect("run cargo")
 }
 
 /// Builds the release `host-sim` and returns its path.
@@ -207,12 +221,28 @@ pub struct HostPlan {
 
 /// `host-sim plan --smooth --json` for one (scene, preset, kernel, seed).
 pub fn host_plan(host_sim: &Path, scene: &str, preset: &str, kernel: &str, seed: &str) -> HostPlan {
-    let file = format!("scenes/{scene}.toml");
+    host_plan_file(
+        host_sim,
+        &format!("scenes/{scene}.toml"),
+        preset,
+        kernel,
+        seed,
+    )
+}
+
+/// [`host_plan`] of scene file `file` (relative to the workspace root, or absolute).
+pub fn host_plan_file(
+    host_sim: &Path,
+    file: &str,
+    preset: &str,
+    kernel: &str,
+    seed: &str,
+) -> HostPlan {
     let out = Command::new(host_sim)
         .current_dir(root())
         .args([
             "plan",
-            &file,
+            file,
             "--objective",
             "length",
             "--algorithm",

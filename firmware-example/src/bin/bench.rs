@@ -17,6 +17,7 @@ fn main() {
 mod target {
     use cortex_m_rt::entry;
     use firmware_example::core_planner::CorePlanner;
+    use firmware_example::qemu::plan::plan_extra_scenes;
     use firmware_example::qemu::{self, FwError, measure, memory_report};
 
     type Planner = CorePlanner<spacearm_core::colony::Fixed>;
@@ -40,6 +41,9 @@ mod target {
             measure::calibrate();
         } else {
             measure::measured_run(planner, None)?;
+            // The extra scenes of `SPACEARM_FW_SCENES` (none without it: then this is no
+            // code), after the measured segments.
+            plan_extra_scenes(planner, "fixed")?;
         }
         memory_report(Planner::memory_bytes(), false)
     }

@@ -171,6 +171,20 @@ mod target {
             core::mem::size_of::<spacearm_core::reference::SmallGrid>(),
             Planner::memory_bytes()
         );
+        let c = spacearm_core::reference::small_capacity_cost();
+        hprintln!(
+            "NOTE capacity obstacles={} vertices={} faces={} points={} live={} moves={} grid_bytes_per_32_points={} grid_bytes_per_live_point={} colony_bytes_per_32_points={} scene_bytes_per_obstacle={}",
+            firmware_example::capacity::SCENE_OBSTACLES,
+            firmware_example::capacity::OBSTACLE_VERTICES,
+            firmware_example::capacity::OBSTACLE_FACES,
+            spacearm_core::reference::SMALL_POINTS,
+            spacearm_core::reference::SMALL_LIVE,
+            spacearm_core::reference::SMALL_MOVES,
+            c.grid_per_32_points,
+            c.grid_per_live_point,
+            c.colony_per_32_points,
+            c.scene_per_obstacle
+        );
         selftests();
         let mut ctl: Ctl = Controller::new(planner, bufs, CountingPin::default(), link);
         let mut periods = 0u32;

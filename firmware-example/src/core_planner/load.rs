@@ -4,7 +4,7 @@
 use heapless::Vec;
 use spacearm_core::colony::Kernel;
 use spacearm_core::frame::Frame;
-use spacearm_core::grid::GridError;
+use spacearm_core::grid::{GridError, Heuristic};
 use spacearm_core::reference::{SMALL_MOVES, SMALL_POINTS};
 use spacearm_core::scene::{Scene, SceneError, SceneParams};
 
@@ -44,16 +44,28 @@ pub(super) fn widen_vertices(o: &ObstacleMsg) -> Vertices {
 }
 
 /// Validates a wire scene without keeping it (see `load_scene`) and returns its core
-/// numbers: the numbers, endpoints and frame with no obstacles, the grid size against the
-/// capacities, then each obstacle alone. Hull and endpoint checks are per obstacle, so this
-/// covers the full scene's. The probe is a [`ProbeScene`] (about 1.2 KB) rebuilt in place on the
-/// stack; not inlined, so it is gone from the stack before the grid build runs.
+/// numbers (see [`validate_parts`]).
 #[inline(never)]
 fn validate(msg: &SceneMsg) -> Result<SceneParams, PlanError> {
-    if msg.obstacles.len() > SCENE_OBSTACLES {
+    let params = scene_params(msg);
+    validate_parts(&params, msg.obstacles.iter().map(widen_vertices))?;
+    Ok(params)
+}
+
+/// Validates a scene's numbers and obstacles without keeping them: the numbers, endpoints
+/// and frame with no obstacles, the grid size against the capacities, then each obstacle
+/// alone. Hull and endpoint checks are per obstacle, so this covers the full scene's. The
+/// probe is a [`ProbeScene`] (about 1.2 KB) rebuilt in place on the stack; not inlined, so it
+/// is gone from the stack before the grid build runs.
+#[inline(never)]
+fn validate_parts<O: AsRef<[[f64; 3]]>>(
+    params: &SceneParams,
+    obstacles: impl ExactSizeIterator<Item = O>,
+) -> Result<(), PlanError> {
+    if obstacles.len() > SCENE_OBSTACLES {
         return Err(PlanError::TooManyObstacles);
     }
-    let params = scene_params(msg);
+    let params = *params;
     let mut probe = ProbeScene::new();
     probe.rebuild(params, &[]).map_err(PlanError::Scene)?;
     let frame = Frame::new(probe.params()).map_err(|e| PlanError::Scene(e.into()))?;
@@ -62,9 +74,8 @@ fn validate(msg: &SceneMsg) -> Result<SceneParams, PlanError> {
     if frame.len() as usize > SMALL_POINTS || moves > SMALL_MOVES {
         return Err(PlanError::GridTooLarge);
     }
-    for (i, o) in msg.obstacles.iter().enumerate() {
-        let v = widen_vertices(o);
-        if let Err(e) = probe.rebuild(params, &[v.as_slice()]) {
+    for (i, o) in obstacles.enumerate() {
+        if let Err(e) = probe.rebuild(params, &[o.as_ref()]) {
             // Report the obstacle's index in the whole scene.
             let i = u8::try_from(i).unwrap_or(u8::MAX);
             return Err(PlanError::Scene(match e {
@@ -75,7 +86,7 @@ fn validate(msg: &SceneMsg) -> Result<SceneParams, PlanError> {
             }));
         }
     }
-    Ok(params)
+    Ok(())
 }
 
 impl<K: Kernel> CorePlanner<K> {
@@ -91,6 +102,28 @@ impl<K: Kernel> CorePlanner<K> {
         self.phase = Phase::NoScene;
         self.heuristic = msg.heuristic;
         self.commit_scene(msg, params, false)
+    }
+
+    /// [`Self::stage_scene`] for a scene given as the core's numbers (exact `f64`, not the
+    /// wire's `f32`): the extra scenes compiled in ([`crate::scenes`]). The same checks, then
+    /// the scene is rebuilt in place in the work slot; [`Self::build_staged`] builds its grid.
+    pub fn stage_numbers(
+        &mut self,
+        params: &SceneParams,
+        obstacles: &[&[[f64; 3]]],
+        heuristic: Heuristic,
+    ) -> Result<(), PlanError> {
+        validate_parts(params, obstacles.iter())?;
+        self.phase = Phase::NoScene;
+        self.heuristic = heuristic;
+        let Some(scene) = self.scene_slot(false) else {
+            return Err(PlanError::Grid);
+        };
+        if let Err(e) = scene.rebuild(*params, obstacles) {
+            self.fresh_colony();
+            return Err(PlanError::Scene(e));
+        }
+        Ok(())
     }
 
     /// Second half of [`crate::StepPlanner::load_scene`]: builds the grid in place from the

@@ -10,6 +10,7 @@ use crate::decimal::Decimal9;
 use crate::paper::paper_scene;
 use crate::planner::StepPlanner;
 use crate::protocol::{Algorithm, Heuristic, PlanRequest, Preset, SceneMsg};
+use crate::scenes::{EXTRA_SCENES, ExtraScene};
 
 /// The presets planned, in order (`paper` is `scenes/paper.toml`'s default).
 pub const PRESETS: [Preset; 2] = [Preset::Paper, Preset::Tuned];
@@ -165,4 +166,57 @@ pub fn plan_direct<K: Kernel>(
         }
     }
     Ok(first)
+}
+
+/// Loads extra scene `s` on its preset's grid. Not inlined: the scene's validation stays off
+/// the stack of the grid build.
+#[inline(never)]
+fn load_extra<K: Kernel>(planner: &mut CorePlanner<K>, s: &ExtraScene) -> Result<(), PlanError> {
+    planner.stage_numbers(&s.params, s.obstacles, s.preset.heuristic())?;
+    planner.build_staged()
+}
+
+/// Plans extra scene `s` and prints its `PLAN` line. Not inlined: one copy for every scene
+/// (the list is a constant, which LLVM would otherwise unroll).
+#[inline(never)]
+fn plan_extra<K: Kernel>(
+    planner: &mut CorePlanner<K>,
+    s: &ExtraScene,
+    kernel: &str,
+) -> Result<(), FwError> {
+    load_extra(planner, s).map_err(FwError::Planner)?;
+    check_grid(planner, s.preset.heuristic())?;
+    let req = PlanRequest {
+        seed: s.seed,
+        algorithm: Algorithm::Improved,
+        preset: s.preset,
+    };
+    planner.start(&req).map_err(FwError::Planner)?;
+    run_to_end(planner)?;
+    let length = planner
+        .best_length_f64()
+        .ok_or(FwError::PlanFailed(s.seed))?;
+    let hash = planner.hash().ok_or(FwError::PlanFailed(s.seed))?;
+    let run = Run {
+        scene: s.name,
+        seed: s.seed,
+        preset: s.preset,
+        kernel,
+    };
+    print_plan(&run, length, hash, planner.waypoint_count().unwrap_or(0));
+    Ok(())
+}
+
+/// Plans every extra scene of `SPACEARM_FW_SCENES` ([`EXTRA_SCENES`]; none without it) for
+/// its file's seed and preset, on the preset's grid, by calling the planner directly: one
+/// `PLAN` line each (compared with `host-sim plan` of the same file by
+/// `tests/tests/firmware_scenes.rs`). Leaves the planner loaded with the last one. The bench
+/// image calls it after its measured segments.
+pub fn plan_extra_scenes<K: Kernel>(
+    planner: &mut CorePlanner<K>,
+    kernel: &str,
+) -> Result<(), FwError> {
+    EXTRA_SCENES
+        .iter()
+        .try_for_each(|s| plan_extra(planner, s, kernel))
 }
