@@ -436,18 +436,22 @@ fn obstacle_update_replaces_and_appends_up_to_the_capacity() {
         index,
         obstacle: o.clone(),
     };
-    // Replace 1, append 3 (the paper scene has 3), then 4 is past the capacity of 4.
-    for index in [1, 3, 4] {
+    // Replace 1, append 3.. up to the capacity (the paper scene has 3), then one past it.
+    let cap = u8::try_from(MAX_OBSTACLES).unwrap();
+    let indices: Vec<u8> = core::iter::once(1).chain(3..=cap).collect();
+    for &index in &indices {
         ctl.link_mut()
             .inject(&frame(&CommandRef::ObstacleUpdate(&at(index))));
     }
-    ctl.run_period().unwrap();
-    assert_eq!(ctl.stats().frames_ok, 4);
+    run_until_drained(&mut ctl);
+    assert_eq!(ctl.stats().frames_ok, 1 + indices.len() as u32);
     assert_eq!(ctl.stats().commands_rejected, 1);
     let s = ctl.scene().unwrap();
     assert_eq!(s.obstacles.len(), MAX_OBSTACLES);
     assert_eq!(s.obstacles[1], o);
-    assert_eq!(s.obstacles[3], o);
+    for k in 3..MAX_OBSTACLES {
+        assert_eq!(s.obstacles[k], o, "obstacle {k}");
+    }
     assert_eq!(s.obstacles[0], paper().obstacles[0]);
     let (mut pin, _) = ctl.release();
     pin.done();

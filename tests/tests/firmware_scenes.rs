@@ -5,8 +5,12 @@
 //!
 //! The scenes are the first five held-out random paper-style scenes (`scenes::HELD_OUT_SEED`,
 //! never tuned on: three frustums each) whose grid fits the small preset (`SmallGrid`'s live
-//! points), each with its own seed and one of the three presets, plus `scenes/gate.toml`; the over-capacity
-//! scene is the first held-out frustum field (`scene_sets::HELD_OUT`) with more than 4.
+//! points), each with its own seed and one of the three presets, plus `scenes/gate.toml`, plus
+//! the first held-out frustum fields (`scene_sets::HELD_OUT`, then `FIRST_HELD_OUT`) with exactly `SMALL_OBSTACLES`
+//! obstacles whose grid fits (the largest scenes the boards hold); the over-capacity scene is
+//! the first held-out frustum field with more. The cluttered scenes do not fit the
+//! boards at all (more obstacles and points than the small preset): a host test says by how
+//! much.
 //! The images are built in their own target directory (`<target>/fw-scenes`) so that the
 //! images of `firmware_qemu.rs`, built without the variable, are not rebuilt.
 //!
@@ -14,19 +18,23 @@
 
 use std::path::PathBuf;
 
-use spacearm_core::reference::SMALL_OBSTACLES;
-use spacearm_tests::bridge;
+use spacearm_core::grid::GridError;
+use spacearm_core::reference::{SMALL_OBSTACLES, SMALL_POINTS};
+use spacearm_tests::bridge::{self, BuildError};
 use spacearm_tests::qemu::{
     TARGETS, available, build_host_sim, build_image_in, fields, host_plan_file, image_build,
     run_semihosting, target_dir,
 };
-use spacearm_tests::scene_sets::{Family, HELD_OUT, generate, to_toml};
+use spacearm_tests::scene_sets::{FIRST_HELD_OUT, Family, HELD_OUT, generate, to_toml};
 use spacearm_tests::scenes::{HELD_OUT_SEED, RandomScene};
 
 const PRESETS: [&str; 3] = ["paper", "tuned", "robust"];
 
 /// Held-out random scenes planned on the boards.
 const SCENES: u32 = 5;
+
+/// Held-out frustum fields with exactly [`SMALL_OBSTACLES`] obstacles planned on the boards.
+const FULL_FIELDS: usize = 2;
 
 /// Writes the test's scene files; returns (path, name, preset, seed) of each.
 fn scene_files(dir: &std::path::Path) -> Vec<(PathBuf, String, &'static str, u64)> {
@@ -57,6 +65,32 @@ fn scene_files(dir: &std::path::Path) -> Vec<(PathBuf, String, &'static str, u64
         out.push((path, format!("random-{}", r.name), preset, seed));
     }
     assert_eq!(out.len(), SCENES as usize, "too few held-out scenes fit");
+    // The largest held-out frustum fields that fit: SMALL_OBSTACLES obstacles each, grid
+    // within SmallGrid's live points.
+    // (The retired judge set too: the current one has a single such field.)
+    let full: Vec<_> = HELD_OUT
+        .chain(FIRST_HELD_OUT)
+        .filter_map(|s| generate(Family::Field, s))
+        .filter(|g| g.raw.obstacles.len() == SMALL_OBSTACLES)
+        .filter(|g| bridge::small_grid(&g.raw).is_ok())
+        .take(FULL_FIELDS)
+        .collect();
+    assert_eq!(
+        full.len(),
+        FULL_FIELDS,
+        "too few held-out fields at the capacity fit"
+    );
+    for (i, g) in (0u32..).zip(&full) {
+        let preset = PRESETS[i as usize % PRESETS.len()];
+        let seed = 200 + u64::from(i);
+        let text = format!(
+            "{}\n[aco]\npreset = \"{preset}\"\nseed = {seed}\n",
+            to_toml(g)
+        );
+        let path = dir.join(format!("{}.toml", g.name));
+        std::fs::write(&path, text).expect("write scene");
+        out.push((path, g.name.clone(), preset, seed));
+    }
     let gate = spacearm_tests::qemu::root().join("scenes/gate.toml");
     out.push((gate, "gate".to_string(), "tuned", 1));
     out
@@ -142,4 +176,25 @@ fn over_capacity_is_a_build_error(dir: &std::path::Path) {
         g.raw.obstacles.len()
     );
     assert!(err.contains(&want), "expected `{want}` in:\n{err}");
+}
+
+/// Why the cluttered scenes (10-16 obstacles, 25-37 planes) are not planned on the
+/// boards: every held-out one has more obstacles than [`SMALL_OBSTACLES`] and more grid points
+/// than [`SMALL_POINTS`] (at least 25 planes of 21 × 11 = 5,775 points), so the firmware build
+/// refuses it. Host only; no QEMU needed.
+#[test]
+fn cluttered_scenes_exceed_the_board_capacities() {
+    let mut fewest_points = u32::MAX;
+    for g in HELD_OUT.filter_map(|s| generate(Family::Clutter, s)) {
+        assert!(g.raw.obstacles.len() > SMALL_OBSTACLES, "{}", g.name);
+        match bridge::small_grid(&g.raw) {
+            Err(BuildError::Grid(GridError::TooManyPoints { needed, capacity })) => {
+                assert_eq!(capacity as usize, SMALL_POINTS);
+                fewest_points = fewest_points.min(needed);
+            }
+            other => panic!("{}: {:?}", g.name, other.map(|_| ())),
+        }
+    }
+    assert!(fewest_points >= 25 * 21 * 11, "{fewest_points}");
+    println!("fewest points of a held-out cluttered scene: {fewest_points}");
 }
