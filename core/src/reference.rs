@@ -72,11 +72,11 @@ pub const SMALL_ITERATIONS: usize = 128;
 /// Obstacles of the smallest preset (the paper scene has 3): a [`SmallScene`] is no larger
 /// than a [`SmallColony`], so a firmware can keep the scene in the colony's storage while no
 /// colony runs (a unit test checks it). The firmware and its link take this capacity from
-/// here. The work slot would hold 10 (10,992 B + the smoother's 608 B path in the colony's
-/// 11,760 B); what stops at 5 is the firmware images' stack, not the planner: each obstacle
-/// more costs the scenario image 784 B of link and ground-station buffers and about 270 B of
-/// stack, and at 6 its stack headroom is 23 % (< 25 %; see the README).
-pub const SMALL_OBSTACLES: usize = 5;
+/// here. 8 is every frustum field of the scene sets; the firmware's work slot holds the
+/// scene and the grid build's `f32` obstacle images (8,832 + 1,760 B of the colony's
+/// 11,760 B), and what stops at 8 is the scenario image's stack headroom (its statics grow
+/// 590 B per obstacle: the wire's receive buffer and the ground station's; see the README).
+pub const SMALL_OBSTACLES: usize = 8;
 /// Vertices of one obstacle of the smallest preset (the paper's frustums have 8).
 pub const SMALL_VERTICES: usize = 8;
 /// Faces of one obstacle of the smallest preset: the most a hull of [`SMALL_VERTICES`]

@@ -8,9 +8,9 @@ use common::{body, fix_crc, frame};
 use firmware_example::paper::paper_scene;
 use firmware_example::protocol::{
     Algorithm, Command, CommandRef, EncodeScratch, FrameError, FrameReceiver, Heuristic,
-    MAX_WAYPOINTS, MAX_WIRE, MainAxis, ObstacleMsg, ObstacleUpdate, PlanRequest, PlanState, Preset,
-    Reply, ReplyRef, RxEvent, SceneMsg, StatusMsg, WaypointsMsg, decode_command, decode_reply,
-    encode_reply,
+    MAX_REPLY_BODY, MAX_REPLY_WIRE, MAX_WAYPOINTS, MAX_WIRE, MainAxis, ObstacleMsg, ObstacleUpdate,
+    PlanRequest, PlanState, Preset, Reply, ReplyRef, RxEvent, SceneMsg, StatusMsg, WaypointsMsg,
+    decode_command, decode_reply, encode_reply,
 };
 
 /// Frame bodies found in a hex stream.
@@ -139,9 +139,10 @@ fn waypoints(n: usize) -> WaypointsMsg {
     w
 }
 
+/// Encodes `reply` with the flight side's buffers, sized for the largest reply only.
 fn reply_body(reply: &ReplyRef<'_>) -> Vec<u8> {
-    let mut scratch = EncodeScratch::new();
-    let mut out = [0u8; MAX_WIRE + 1];
+    let mut scratch = EncodeScratch::<MAX_REPLY_BODY>::new();
+    let mut out = [0u8; MAX_REPLY_WIRE + 1];
     let n = encode_reply(reply, &mut scratch, &mut out).unwrap();
     bodies(&out[..n]).remove(0)
 }

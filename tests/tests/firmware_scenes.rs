@@ -8,9 +8,8 @@
 //! points), each with its own seed and one of the three presets, plus `scenes/gate.toml`, plus
 //! the first held-out frustum fields (`scene_sets::HELD_OUT`, then `FIRST_HELD_OUT`) with exactly `SMALL_OBSTACLES`
 //! obstacles whose grid fits (the largest scenes the boards hold); the over-capacity scene is
-//! the first held-out frustum field with more. The cluttered scenes do not fit the
-//! boards at all (more obstacles and points than the small preset): a host test says by how
-//! much.
+//! the first held-out cluttered scene. The cluttered scenes do not fit the boards at
+//! all (more obstacles and points than the small preset): a host test says by how much.
 //! The images are built in their own target directory (`<target>/fw-scenes`) so that the
 //! images of `firmware_qemu.rs`, built without the variable, are not rebuilt.
 //!
@@ -154,13 +153,13 @@ fn extra_scenes_plan_on_both_boards_like_the_host() {
     }
 }
 
-/// A held-out field with more obstacles than the firmware holds fails the build, naming the
-/// capacity.
+/// A held-out cluttered scene (more obstacles than the firmware holds: a frustum field has
+/// at most 8) fails the build, naming the obstacle capacity (checked before the points).
 fn over_capacity_is_a_build_error(dir: &std::path::Path) {
     let g = HELD_OUT
-        .filter_map(|s| generate(Family::Field, s))
+        .filter_map(|s| generate(Family::Clutter, s))
         .find(|g| g.raw.obstacles.len() > SMALL_OBSTACLES)
-        .expect("a held-out field over the obstacle capacity");
+        .expect("a held-out cluttered scene over the obstacle capacity");
     std::fs::create_dir_all(dir).expect("dir");
     let path = dir.join(format!("over-{}.toml", g.name));
     std::fs::write(&path, to_toml(&g)).expect("write scene");

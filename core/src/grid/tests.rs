@@ -79,3 +79,53 @@ fn the_paper_planner_fits_the_ram_budget() {
     );
     assert!(planner < 64 * 1024, "{planner} bytes");
 }
+
+/// `build_in` with caller storage that held a larger scene's `f32` images gives the grid
+/// `build` gives (every η and mask, and the filter's counts), for both heuristics.
+#[test]
+fn build_in_stale_storage_is_build() {
+    use crate::geometry::filter::SolidF32;
+    use crate::reference::{PAPER_OBSTACLES, PAPER_PARAMS, SmallScene};
+    let [a, b, c] = &PAPER_OBSTACLES;
+    let three = SmallScene::new_checked(PAPER_PARAMS, &[a, b, c]).unwrap();
+    let one = SmallScene::new_checked(PAPER_PARAMS, &[b]).unwrap();
+    let mut solids = [SolidF32::EMPTY; crate::reference::SMALL_OBSTACLES];
+    for h in [Heuristic::Ratio, Heuristic::Detour] {
+        // (The host grid: one obstacle leaves more live points than the small grid holds.)
+        let mut fresh = std::boxed::Box::new(crate::reference::HostGrid::new());
+        let mut reused = std::boxed::Box::new(crate::reference::HostGrid::new());
+        reused.build_in(&three, h, &mut solids).unwrap();
+        let want = fresh.build(&one, h).unwrap();
+        assert_eq!(reused.build_in(&one, h, &mut solids).unwrap(), want);
+        assert_eq!(reused.filter_counts(), fresh.filter_counts());
+        for p in 0..want.points {
+            assert_eq!(reused.eta(p), fresh.eta(p), "{h:?} point {p}");
+            assert_eq!(reused.mask(p), fresh.mask(p), "{h:?} point {p}");
+        }
+    }
+}
+
+/// `Scene::rebuild_each` builds the scene `rebuild` builds from the same lists, and refuses
+/// what it refuses.
+#[test]
+fn rebuild_each_is_rebuild() {
+    use crate::reference::{PAPER_OBSTACLES, PAPER_PARAMS, SmallScene};
+    let lists: std::vec::Vec<&[[f64; 3]]> = PAPER_OBSTACLES.iter().map(|o| &o[..]).collect();
+    let want = SmallScene::new_checked(PAPER_PARAMS, &lists).unwrap();
+    let mut got = SmallScene::new();
+    let each = |i: usize| heapless::Vec::from_slice(lists[i]).unwrap();
+    got.rebuild_each(PAPER_PARAMS, lists.len(), each).unwrap();
+    assert_eq!(got.obstacles(), want.obstacles());
+    assert_eq!(got.params(), want.params());
+    // A flat obstacle (all four vertices on one plane) is refused, by index, and resets.
+    let flat = [[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]];
+    let bad = |i: usize| match i {
+        1 => heapless::Vec::from_slice(&flat).unwrap(),
+        _ => heapless::Vec::from_slice(lists[i]).unwrap(),
+    };
+    let mut slices = lists.clone();
+    slices[1] = &flat;
+    let refused = SmallScene::new_checked(PAPER_PARAMS, &slices).unwrap_err();
+    assert_eq!(got.rebuild_each(PAPER_PARAMS, 3, bad), Err(refused));
+    assert!(got.obstacles().is_empty());
+}

@@ -14,7 +14,7 @@ pub use error::{SceneError, SceneField};
 
 use crate::frame::Frame;
 pub use crate::geometry::faces_for;
-use crate::geometry::{Aabb, ConvexPolyhedron, MAX_FACES, MAX_VERTICES, Solid, Vec3};
+use crate::geometry::{Aabb, ConvexPolyhedron, HullError, MAX_FACES, MAX_VERTICES, Solid, Vec3};
 use heapless::Vec;
 
 /// One obstacle: its hull and the hull inflated by the scene's clearance.
@@ -93,7 +93,28 @@ impl<const O: usize, const V: usize, const F: usize> Scene<O, V, F> {
         params: SceneParams,
         obstacles: &[&[[f64; 3]]],
     ) -> Result<(), SceneError> {
-        let result = self.fill(params, obstacles);
+        let result = self.fill(params, obstacles.len(), |i, shape| {
+            shape.rebuild(obstacles.get(i).copied().unwrap_or(&[]))
+        });
+        self.reset_on_error(result)
+    }
+
+    /// [`Scene::rebuild`] with the obstacles' vertices made one at a time: `vertices(i)` is
+    /// obstacle `i`'s list, for `i` in `0..count`. The same scene as [`Scene::rebuild`] of
+    /// the same lists, but only one obstacle's vertices exist at a time (a firmware widening
+    /// `f32` uploads keeps one list on its stack instead of all of them).
+    pub fn rebuild_each(
+        &mut self,
+        params: SceneParams,
+        count: usize,
+        mut vertices: impl FnMut(usize) -> Vec<[f64; 3], V>,
+    ) -> Result<(), SceneError> {
+        let result = self.fill(params, count, |i, shape| shape.rebuild(&vertices(i)));
+        self.reset_on_error(result)
+    }
+
+    /// On error, resets the scene to [`Scene::new`]; passes `result` on.
+    fn reset_on_error(&mut self, result: Result<(), SceneError>) -> Result<(), SceneError> {
         if result.is_err() {
             self.params = TRIVIAL;
             self.bounds = Self::new().bounds;
@@ -102,10 +123,16 @@ impl<const O: usize, const V: usize, const F: usize> Scene<O, V, F> {
         result
     }
 
-    fn fill(&mut self, params: SceneParams, obstacles: &[&[[f64; 3]]]) -> Result<(), SceneError> {
+    /// Validates `params` and builds `count` obstacles, obstacle `i`'s hull by `hull(i, shape)`.
+    fn fill(
+        &mut self,
+        params: SceneParams,
+        count: usize,
+        mut hull: impl FnMut(usize, &mut ConvexPolyhedron<V, F>) -> Result<(), HullError>,
+    ) -> Result<(), SceneError> {
         validate::check_numbers(&params)?;
         self.obstacles.clear();
-        for (i, verts) in obstacles.iter().enumerate() {
+        for i in 0..count {
             let idx = u8::try_from(i).unwrap_or(u8::MAX);
             self.obstacles
                 .push(Obstacle::EMPTY)
@@ -113,9 +140,7 @@ impl<const O: usize, const V: usize, const F: usize> Scene<O, V, F> {
             let Some(o) = self.obstacles.last_mut() else {
                 return Err(SceneError::TooManyObstacles);
             };
-            o.shape
-                .rebuild(verts)
-                .map_err(|e| SceneError::Obstacle(idx, e))?;
+            hull(i, &mut o.shape).map_err(|e| SceneError::Obstacle(idx, e))?;
             o.inflated.clone_from(o.shape.solid());
             o.inflated.inflate(params.clearance);
         }

@@ -17,8 +17,8 @@ use embedded_io::{Read, ReadReady, Write};
 
 use crate::planner::StepPlanner;
 use crate::protocol::{
-    EncodeScratch, FrameReceiver, MAX_WIRE, PlanState, ReplyRef, RxEvent, SceneMsg, StatusMsg,
-    WaypointsMsg, decode_command, encode_reply,
+    EncodeScratch, FrameReceiver, MAX_REPLY_BODY, MAX_REPLY_WIRE, PlanState, ReplyRef, RxEvent,
+    SceneMsg, StatusMsg, WaypointsMsg, decode_command, encode_reply,
 };
 pub use schedule::{Monotonic, Schedule};
 pub use stats::{AppError, CommandError, LinkStats, PLANNER_STEP_FAILED, PeriodReport};
@@ -290,17 +290,18 @@ where
     }
 }
 
-/// The transmit side: a frame body being built and its encoded bytes.
+/// The transmit side: a frame body being built and its encoded bytes, sized for the largest
+/// reply (the flight side sends nothing larger).
 struct Outbox {
-    scratch: EncodeScratch,
-    tx: [u8; MAX_WIRE + 1],
+    scratch: EncodeScratch<MAX_REPLY_BODY>,
+    tx: [u8; MAX_REPLY_WIRE + 1],
 }
 
 impl Outbox {
     const fn new() -> Self {
         Self {
             scratch: EncodeScratch::new(),
-            tx: [0; MAX_WIRE + 1],
+            tx: [0; MAX_REPLY_WIRE + 1],
         }
     }
 

@@ -4,6 +4,7 @@
 use heapless::Vec;
 use spacearm_core::colony::Kernel;
 use spacearm_core::frame::Frame;
+use spacearm_core::geometry::filter::SolidF32;
 use spacearm_core::grid::{GridError, Heuristic};
 use spacearm_core::reference::{SMALL_MOVES, SMALL_POINTS};
 use spacearm_core::scene::{Scene, SceneError, SceneParams};
@@ -129,7 +130,7 @@ impl<K: Kernel> CorePlanner<K> {
     /// Second half of [`crate::StepPlanner::load_scene`]: builds the grid in place from the
     /// staged scene (the one long call), then puts an idle colony into the work slot.
     pub fn build_staged(&mut self) -> Result<(), PlanError> {
-        if !matches!(self.work, Work::Scene(_)) {
+        if !matches!(self.work, Work::Scene(..)) {
             return Err(PlanError::NoScene);
         }
         self.phase = Phase::NoScene;
@@ -152,17 +153,17 @@ impl<K: Kernel> CorePlanner<K> {
         self.work = if smoothing {
             Work::Smoothing(Scene::new(), Vec::new())
         } else {
-            Work::Scene(Scene::new())
+            Work::Scene(Scene::new(), [SolidF32::EMPTY; SCENE_OBSTACLES])
         };
         match &mut self.work {
-            Work::Scene(s) | Work::Smoothing(s, _) => Some(s),
+            Work::Scene(s, _) | Work::Smoothing(s, _) => Some(s),
             Work::Colony(_) => None,
         }
     }
 
     /// Rebuilds the (validated) scene in place in the work slot (as [`Work::Smoothing`] if
     /// `smoothing`); on error the slot holds an idle colony again. Not inlined: the widened
-    /// vertices (about 0.8 KB) leave the stack before the grid build.
+    /// vertices of the obstacle being built (0.2 KB) leave the stack before the grid build.
     #[inline(never)]
     pub(super) fn commit_scene(
         &mut self,
@@ -170,19 +171,17 @@ impl<K: Kernel> CorePlanner<K> {
         params: SceneParams,
         smoothing: bool,
     ) -> Result<(), PlanError> {
-        let mut verts: [Vertices; SCENE_OBSTACLES] = Default::default();
-        for (o, v) in msg.obstacles.iter().zip(verts.iter_mut()) {
-            *v = widen_vertices(o);
-        }
-        let mut refs: [&[[f64; 3]]; SCENE_OBSTACLES] = [&[]; SCENE_OBSTACLES];
-        for (r, v) in refs.iter_mut().zip(verts.iter()) {
-            *r = v.as_slice();
-        }
         let n = msg.obstacles.len().min(SCENE_OBSTACLES);
         let Some(scene) = self.scene_slot(smoothing) else {
             return Err(PlanError::Grid);
         };
-        if let Err(e) = scene.rebuild(params, refs.get(..n).unwrap_or(&[])) {
+        // One obstacle's widened vertices at a time on the stack (0.2 KB), not all of them.
+        let widened = |i: usize| {
+            msg.obstacles
+                .get(i)
+                .map_or_else(Vertices::new, widen_vertices)
+        };
+        if let Err(e) = scene.rebuild_each(params, n, widened) {
             self.fresh_colony();
             return Err(PlanError::Scene(e));
         }
@@ -193,11 +192,13 @@ impl<K: Kernel> CorePlanner<K> {
     /// core's build context) is not added to `load_scene`'s.
     #[inline(never)]
     fn build_grid(&mut self) -> Result<(), GridError> {
-        let Work::Scene(scene) = &self.work else {
+        let Work::Scene(scene, solids) = &mut self.work else {
             return Err(GridError::Scene(SceneError::GridTooLarge));
         };
         // `Heuristic::Detour` with the core's default sharpness λ, as `host-sim plan` builds
         // it.
-        self.grid.build(scene, self.heuristic).map(|_| ())
+        self.grid
+            .build_in(scene, self.heuristic, solids)
+            .map(|_| ())
     }
 }

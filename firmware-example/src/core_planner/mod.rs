@@ -53,9 +53,12 @@ use spacearm_core::reference::{SmallGrid, SmallPath};
 use spacearm_core::scene::SceneError;
 use spacearm_core::smooth::{SmoothError, Smoothed};
 
-use crate::capacity::{PATH_POINTS, PlannerScene, SCENE_OBSTACLES, SMOOTH_WAYPOINTS};
+use crate::capacity::{
+    OBSTACLE_FACES, PATH_POINTS, PlannerScene, SCENE_OBSTACLES, SMOOTH_WAYPOINTS,
+};
 use crate::planner::StepPlanner;
 use crate::protocol::{Algorithm, MAX_WAYPOINTS, PlanRequest, PlanState, Preset, SceneMsg};
+use spacearm_core::geometry::filter::SolidF32;
 
 pub use load::scene_params;
 
@@ -125,7 +128,9 @@ impl core::error::Error for PlanError {}
 #[allow(clippy::large_enum_variant)] // it is a slot; both variants are big on purpose
 enum Work<K: Kernel> {
     Colony(ColonyOf<K>) = 0,
-    Scene(PlannerScene) = 1,
+    /// The scene and, for the grid build, its obstacles' `f32` filter images (0.2 KB each;
+    /// here rather than on the build's stack).
+    Scene(PlannerScene, Solids) = 1,
     /// While [`CorePlanner::smooth_best`] runs: the scene and the best path's world points
     /// (0.6 KB, kept here rather than on the stack; the pair is still smaller than the
     /// fixed-point colony).
@@ -134,6 +139,9 @@ enum Work<K: Kernel> {
 
 /// World points of a grid path.
 type PathPoints = Vec<[f64; 3], PATH_POINTS>;
+
+/// The grid build's `f32` images of the scene's obstacles ([`SmallGrid::build_in`]).
+pub(super) type Solids = [SolidF32<OBSTACLE_FACES>; SCENE_OBSTACLES];
 
 /// Where the planner is; `NoScene` is 0, so a new planner is all zero bytes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -39,7 +39,18 @@ fn planner_state_fits_the_budget() {
         "grid={grid} colony={colony} f32_colony={float_colony} scene={scene} planner={planner} f32_planner={}",
         CorePlanner::<Float>::memory_bytes()
     );
-    assert!(planner <= grid + colony.max(scene) + 32);
+    // The scene slot (the scene and the grid build's f32 obstacle images) and the smoothing
+    // slot (the scene and a path) both fit in the colony's room: the planner is the grid and
+    // the colony.
+    let solids = core::mem::size_of::<super::Solids>();
+    let path = core::mem::size_of::<super::PathPoints>();
+    std::println!(
+        "scene slot={} smoothing slot={}",
+        scene + solids,
+        scene + path
+    );
+    assert!(scene + solids <= colony && scene + path <= colony);
+    assert!(planner <= grid + colony + 32);
     assert!(planner <= 48 * 1024);
 }
 

@@ -108,24 +108,30 @@ impl<'a> Frame<'a> {
 }
 
 /// A frame body under construction: the caller emits a payload into [`Self::payload_mut`],
-/// then [`Self::encode`] adds header and CRC and COBS-encodes it. About 0.5 KB; callers that
-/// care keep it in a static.
-pub struct EncodeScratch {
-    body: [u8; MAX_BODY],
+/// then [`Self::encode`] adds header and CRC and COBS-encodes it. `BODY` bytes (default
+/// [`MAX_BODY`], any message; the flight side's replies need only
+/// [`super::MAX_REPLY_BODY`]); callers that care keep it in a static.
+pub struct EncodeScratch<const BODY: usize = MAX_BODY> {
+    body: [u8; BODY],
 }
 
-impl EncodeScratch {
+impl<const BODY: usize> EncodeScratch<BODY> {
+    /// Largest payload this scratch holds.
+    pub const PAYLOAD: usize = if BODY - FRAME_OVERHEAD < MAX_PAYLOAD {
+        BODY - FRAME_OVERHEAD
+    } else {
+        MAX_PAYLOAD
+    };
+
     /// A zeroed buffer; `const` so it can live in a static.
     pub const fn new() -> Self {
-        Self {
-            body: [0; MAX_BODY],
-        }
+        Self { body: [0; BODY] }
     }
 
-    /// Room for a payload of up to [`MAX_PAYLOAD`] bytes.
+    /// Room for a payload of up to [`Self::PAYLOAD`] bytes.
     pub fn payload_mut(&mut self) -> &mut [u8] {
         self.body
-            .get_mut(layout::payload(MAX_PAYLOAD))
+            .get_mut(layout::payload(Self::PAYLOAD))
             .unwrap_or(&mut [])
     }
 
@@ -133,7 +139,7 @@ impl EncodeScratch {
     /// header, CRC, COBS into `out` and the 0x00 delimiter. Returns the bytes written.
     pub fn encode(&mut self, ty: u8, len: usize, out: &mut [u8]) -> Result<usize, EncodeError> {
         let declared = u16::try_from(len).map_err(|_| EncodeError::TooLarge)?;
-        if len > MAX_PAYLOAD {
+        if len > Self::PAYLOAD {
             return Err(EncodeError::TooLarge);
         }
         field::set(&mut self.body, layout::TYPE, [ty]);
@@ -149,7 +155,7 @@ impl EncodeScratch {
     }
 }
 
-impl Default for EncodeScratch {
+impl<const BODY: usize> Default for EncodeScratch<BODY> {
     fn default() -> Self {
         Self::new()
     }
@@ -160,7 +166,7 @@ mod tests {
     use super::*;
 
     fn body_of(ty: u8, payload: &[u8]) -> std::vec::Vec<u8> {
-        let mut s = EncodeScratch::new();
+        let mut s: EncodeScratch = EncodeScratch::new();
         s.payload_mut()[..payload.len()].copy_from_slice(payload);
         let mut out = [0u8; super::super::MAX_WIRE + 1];
         let n = s.encode(ty, payload.len(), &mut out).unwrap();
@@ -207,7 +213,7 @@ mod tests {
 
     #[test]
     fn a_payload_over_the_limit_does_not_encode() {
-        let mut s = EncodeScratch::new();
+        let mut s: EncodeScratch = EncodeScratch::new();
         let mut out = [0u8; 2048];
         assert_eq!(
             s.encode(1, MAX_PAYLOAD + 1, &mut out),

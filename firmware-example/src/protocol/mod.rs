@@ -22,14 +22,14 @@
 //! ```
 //!
 //! All numbers are little-endian; reals are IEEE-754 `f32` and must be finite unless said
-//! otherwise. `len <= MAX_PAYLOAD` (571: the largest scene upload); an encoded frame longer
+//! otherwise. `len <= MAX_PAYLOAD` (862: the largest scene upload); an encoded frame longer
 //! than [`MAX_WIRE`] bytes is dropped up to the next 0x00. COBS framing resynchronises at
 //! every delimiter, so a damaged frame costs only itself. The capacities are the planner's
-//! ([`crate::capacity`]): 5 obstacles of 4..=8 vertices, 25 waypoints.
+//! ([`crate::capacity`]): 8 obstacles of 4..=8 vertices, 25 waypoints.
 //!
 //! | type | direction | module | payload |
 //! |------|-----------|--------|---------|
-//! | 0x01 scene upload | ground -> fw | [`scene`] | `name_len:u8 (1..=16) name (printable ASCII, no '=') main_axis:u8 (0 x, 1 start-goal) heuristic:u8 (0 ratio, 1 product, 2 detour) bounds_min:3f bounds_max:3f spacing:3f window:2u8 clearance:f start:3f goal:3f n_obst:u8 (<=5) { n_vert:u8 (4..=8) vert:3f * n_vert } * n_obst` |
+//! | 0x01 scene upload | ground -> fw | [`scene`] | `name_len:u8 (1..=16) name (printable ASCII, no '=') main_axis:u8 (0 x, 1 start-goal) heuristic:u8 (0 ratio, 1 product, 2 detour) bounds_min:3f bounds_max:3f spacing:3f window:2u8 clearance:f start:3f goal:3f n_obst:u8 (<=8) { n_vert:u8 (4..=8) vert:3f * n_vert } * n_obst` |
 //! | 0x02 obstacle update | ground -> fw | [`obstacle`] | `index:u8 n_vert:u8 vert:3f * n_vert` (index = count appends) |
 //! | 0x03 start plan | ground -> fw | [`start`] | `seed:u64 algorithm:u8 (0 improved, 1 classic, 2 optimal) preset:u8 (0 paper, 1 tuned)` |
 //! | 0x04 status request | ground -> fw | [`status`] | empty |
@@ -106,6 +106,13 @@ pub const MAX_PAYLOAD: usize = max(
 pub const MAX_BODY: usize = MAX_PAYLOAD + FRAME_OVERHEAD;
 /// Largest COBS-encoded frame, without the trailing 0x00 delimiter.
 pub const MAX_WIRE: usize = cobs::max_encoding_length(MAX_BODY);
+/// Largest payload the flight side sends: a reply (status or waypoints), far less than a
+/// scene upload, so its transmit buffers are sized by this.
+pub const MAX_REPLY_PAYLOAD: usize = max(waypoints::layout::MAX_LEN, status::layout::LEN);
+/// Largest reply frame body.
+pub const MAX_REPLY_BODY: usize = MAX_REPLY_PAYLOAD + FRAME_OVERHEAD;
+/// Largest COBS-encoded reply frame, without the trailing 0x00 delimiter.
+pub const MAX_REPLY_WIRE: usize = cobs::max_encoding_length(MAX_REPLY_BODY);
 
 #[cfg(test)]
 mod tests {
@@ -119,7 +126,7 @@ mod tests {
         assert_eq!(header, 86);
         let obstacle = 1 + 12 * MAX_VERTICES;
         assert_eq!(scene::layout::MAX_LEN, header + MAX_OBSTACLES * obstacle);
-        assert_eq!(MAX_PAYLOAD, 571, "the figure in the module docs");
+        assert_eq!(MAX_PAYLOAD, 862, "the figure in the module docs");
         assert_eq!(MAX_PAYLOAD, scene::layout::MAX_LEN);
         assert_eq!(waypoints::layout::MAX_LEN, 21 + 12 * MAX_WAYPOINTS);
         assert!(MAX_PAYLOAD <= usize::from(u16::MAX));

@@ -16,9 +16,9 @@ pub enum ReplyRef<'a> {
 
 /// Encodes a reply as a complete wire frame (COBS bytes plus the trailing 0x00) into `out`;
 /// returns its length.
-pub fn encode_reply(
+pub fn encode_reply<const BODY: usize>(
     reply: &ReplyRef<'_>,
-    scratch: &mut EncodeScratch,
+    scratch: &mut EncodeScratch<BODY>,
     out: &mut [u8],
 ) -> Result<usize, EncodeError> {
     let payload = scratch.payload_mut();

@@ -82,13 +82,17 @@ impl<const O: usize, const V: usize, const F: usize, const S: usize> Ctx<'_, O, 
     }
 }
 
-/// The `f32` images of a scene's inflated obstacles, for the [`Probe`].
+/// The `f32` images of a scene's inflated obstacles, for the [`Probe`]; the slots past the
+/// scene's obstacles are [`SolidF32::EMPTY`] (the storage may hold an earlier scene's).
 pub(crate) fn solids_of<const O: usize, const V: usize, const F: usize>(
     scene: &Scene<O, V, F>,
     out: &mut [SolidF32<F>; O],
 ) {
-    for (s, o) in out.iter_mut().zip(scene.obstacles()) {
-        *s = SolidF32::of(&o.inflated);
+    let mut obstacles = scene.obstacles().iter();
+    for s in out.iter_mut() {
+        *s = obstacles
+            .next()
+            .map_or(SolidF32::EMPTY, |o| SolidF32::of(&o.inflated));
     }
 }
 
@@ -102,7 +106,20 @@ impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: us
         scene: &Scene<O, V, F>,
         heuristic: Heuristic,
     ) -> Result<GridStats, GridError> {
-        self.build_inner(scene, heuristic, DETOUR_LAMBDA)
+        let mut solids = [SolidF32::<F>::EMPTY; O];
+        self.build_inner(scene, heuristic, DETOUR_LAMBDA, &mut solids)
+    }
+
+    /// [`Grid::build`] with the `f32` images of the obstacles (the build's filter data,
+    /// about 0.2 KB per obstacle) in `solids`, storage the caller owns, instead of on the
+    /// stack: the same grid. A firmware keeps them beside the scene.
+    pub fn build_in<const O: usize, const V: usize, const F: usize>(
+        &mut self,
+        scene: &Scene<O, V, F>,
+        heuristic: Heuristic,
+        solids: &mut [SolidF32<F>; O],
+    ) -> Result<GridStats, GridError> {
+        self.build_inner(scene, heuristic, DETOUR_LAMBDA, solids)
     }
 
     /// Builds a [`Heuristic::Detour`] grid with sharpness `lambda` (e-folds per plane step,
@@ -112,7 +129,8 @@ impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: us
         scene: &Scene<O, V, F>,
         lambda: f64,
     ) -> Result<GridStats, GridError> {
-        self.build_inner(scene, Heuristic::Detour, lambda)
+        let mut solids = [SolidF32::<F>::EMPTY; O];
+        self.build_inner(scene, Heuristic::Detour, lambda, &mut solids)
     }
 
     fn build_inner<const O: usize, const V: usize, const F: usize>(
@@ -120,6 +138,7 @@ impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: us
         scene: &Scene<O, V, F>,
         heuristic: Heuristic,
         lambda: f64,
+        solids: &mut [SolidF32<F>; O],
     ) -> Result<GridStats, GridError> {
         self.frame = None;
         if heuristic == Heuristic::Detour && !(lambda > 0.0 && lambda <= DETOUR_LAMBDA_MAX) {
@@ -134,8 +153,7 @@ impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: us
                 capacity: P as u32,
             });
         }
-        let mut solids = [SolidF32::<F>::EMPTY; O];
-        solids_of(scene, &mut solids);
+        solids_of(scene, solids);
         let window = scene.params().window;
         let offsets = (2 * u32::from(window[0]) + 1) * (2 * u32::from(window[1]) + 1);
         if offsets as usize > Self::MAX_OFFSETS {
@@ -147,7 +165,7 @@ impl<const P: usize, const L: usize, const W: usize, const S: usize, const B: us
         // The context owns the one copy of the offset tables on the stack, filled in place;
         // the grid's copy is written once at the end.
         let mut ctx = Ctx {
-            probe: Probe::new(scene, &frame, &solids, window),
+            probe: Probe::new(scene, &frame, solids, window),
             frame,
             offsets: Offsets::new(),
         };
