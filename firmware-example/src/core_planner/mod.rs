@@ -6,10 +6,11 @@
 //! All state is one [`CorePlanner`] value (`const fn new()`, all zero bytes, so a `static`
 //! holding it lands in `.bss`): a [`SmallGrid`] and one *work slot* that holds either the
 //! colony or, only while [`StepPlanner::load_scene`] runs (and while a finished plan is
-//! smoothed), the core [`Scene`](spacearm_core::scene::Scene), rebuilt in place there. The
-//! two are never needed at the same time (loading a scene discards any plan), and a scene is
-//! large (about 2.7 KB per obstacle with the core's hull capacity), so sharing the slot is
-//! what keeps it off the stack and the planner within 48 KB.
+//! smoothed), the core [`Scene`](spacearm_core::scene::Scene), rebuilt in place there (with
+//! the grid build's `f32` obstacle images beside it while the grid builds). The two are
+//! never needed at the same time (loading a scene discards any plan), and a scene is large
+//! (1,080 B per obstacle, plus 220 B of `f32` images), so sharing the slot is what keeps it
+//! off the stack and the planner within 48 KB.
 //!
 //! # Slices
 //!
