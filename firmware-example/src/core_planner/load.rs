@@ -4,7 +4,8 @@
 use heapless::Vec;
 use spacearm_core::colony::Kernel;
 use spacearm_core::frame::Frame;
-use spacearm_core::grid::GridError;
+use spacearm_core::geometry::filter::SolidF32;
+use spacearm_core::grid::{GridError, Heuristic};
 use spacearm_core::reference::{SMALL_MOVES, SMALL_POINTS};
 use spacearm_core::scene::{Scene, SceneError, SceneParams};
 
@@ -44,16 +45,28 @@ pub(super) fn widen_vertices(o: &ObstacleMsg) -> Vertices {
 }
 
 /// Validates a wire scene without keeping it (see `load_scene`) and returns its core
-/// numbers: the numbers, endpoints and frame with no obstacles, the grid size against the
-/// capacities, then each obstacle alone. Hull and endpoint checks are per obstacle, so this
-/// covers the full scene's. The probe is a [`ProbeScene`] (about 1.2 KB) rebuilt in place on the
-/// stack; not inlined, so it is gone from the stack before the grid build runs.
+/// numbers (see [`validate_parts`]).
 #[inline(never)]
 fn validate(msg: &SceneMsg) -> Result<SceneParams, PlanError> {
-    if msg.obstacles.len() > SCENE_OBSTACLES {
+    let params = scene_params(msg);
+    validate_parts(&params, msg.obstacles.iter().map(widen_vertices))?;
+    Ok(params)
+}
+
+/// Validates a scene's numbers and obstacles without keeping them: the numbers, endpoints
+/// and frame with no obstacles, the grid size against the capacities, then each obstacle
+/// alone. Hull and endpoint checks are per obstacle, so this covers the full scene's. The
+/// probe is a [`ProbeScene`] (about 1.2 KB) rebuilt in place on the stack; not inlined, so it
+/// is gone from the stack before the grid build runs.
+#[inline(never)]
+fn validate_parts<O: AsRef<[[f64; 3]]>>(
+    params: &SceneParams,
+    obstacles: impl ExactSizeIterator<Item = O>,
+) -> Result<(), PlanError> {
+    if obstacles.len() > SCENE_OBSTACLES {
         return Err(PlanError::TooManyObstacles);
     }
-    let params = scene_params(msg);
+    let params = *params;
     let mut probe = ProbeScene::new();
     probe.rebuild(params, &[]).map_err(PlanError::Scene)?;
     let frame = Frame::new(probe.params()).map_err(|e| PlanError::Scene(e.into()))?;
@@ -62,9 +75,8 @@ fn validate(msg: &SceneMsg) -> Result<SceneParams, PlanError> {
     if frame.len() as usize > SMALL_POINTS || moves > SMALL_MOVES {
         return Err(PlanError::GridTooLarge);
     }
-    for (i, o) in msg.obstacles.iter().enumerate() {
-        let v = widen_vertices(o);
-        if let Err(e) = probe.rebuild(params, &[v.as_slice()]) {
+    for (i, o) in obstacles.enumerate() {
+        if let Err(e) = probe.rebuild(params, &[o.as_ref()]) {
             // Report the obstacle's index in the whole scene.
             let i = u8::try_from(i).unwrap_or(u8::MAX);
             return Err(PlanError::Scene(match e {
@@ -75,7 +87,7 @@ fn validate(msg: &SceneMsg) -> Result<SceneParams, PlanError> {
             }));
         }
     }
-    Ok(params)
+    Ok(())
 }
 
 impl<K: Kernel> CorePlanner<K> {
@@ -93,10 +105,32 @@ impl<K: Kernel> CorePlanner<K> {
         self.commit_scene(msg, params, false)
     }
 
+    /// [`Self::stage_scene`] for a scene given as the core's numbers (exact `f64`, not the
+    /// wire's `f32`): the extra scenes compiled in ([`crate::scenes`]). The same checks, then
+    /// the scene is rebuilt in place in the work slot; [`Self::build_staged`] builds its grid.
+    pub fn stage_numbers(
+        &mut self,
+        params: &SceneParams,
+        obstacles: &[&[[f64; 3]]],
+        heuristic: Heuristic,
+    ) -> Result<(), PlanError> {
+        validate_parts(params, obstacles.iter())?;
+        self.phase = Phase::NoScene;
+        self.heuristic = heuristic;
+        let Some(scene) = self.scene_slot(false) else {
+            return Err(PlanError::Grid);
+        };
+        if let Err(e) = scene.rebuild(*params, obstacles) {
+            self.fresh_colony();
+            return Err(PlanError::Scene(e));
+        }
+        Ok(())
+    }
+
     /// Second half of [`crate::StepPlanner::load_scene`]: builds the grid in place from the
     /// staged scene (the one long call), then puts an idle colony into the work slot.
     pub fn build_staged(&mut self) -> Result<(), PlanError> {
-        if !matches!(self.work, Work::Scene(_)) {
+        if !matches!(self.work, Work::Scene(..)) {
             return Err(PlanError::NoScene);
         }
         self.phase = Phase::NoScene;
@@ -119,17 +153,17 @@ impl<K: Kernel> CorePlanner<K> {
         self.work = if smoothing {
             Work::Smoothing(Scene::new(), Vec::new())
         } else {
-            Work::Scene(Scene::new())
+            Work::Scene(Scene::new(), [SolidF32::EMPTY; SCENE_OBSTACLES])
         };
         match &mut self.work {
-            Work::Scene(s) | Work::Smoothing(s, _) => Some(s),
+            Work::Scene(s, _) | Work::Smoothing(s, _) => Some(s),
             Work::Colony(_) => None,
         }
     }
 
     /// Rebuilds the (validated) scene in place in the work slot (as [`Work::Smoothing`] if
     /// `smoothing`); on error the slot holds an idle colony again. Not inlined: the widened
-    /// vertices (about 0.8 KB) leave the stack before the grid build.
+    /// vertices of the obstacle being built (0.2 KB) leave the stack before the grid build.
     #[inline(never)]
     pub(super) fn commit_scene(
         &mut self,
@@ -137,19 +171,17 @@ impl<K: Kernel> CorePlanner<K> {
         params: SceneParams,
         smoothing: bool,
     ) -> Result<(), PlanError> {
-        let mut verts: [Vertices; SCENE_OBSTACLES] = Default::default();
-        for (o, v) in msg.obstacles.iter().zip(verts.iter_mut()) {
-            *v = widen_vertices(o);
-        }
-        let mut refs: [&[[f64; 3]]; SCENE_OBSTACLES] = [&[]; SCENE_OBSTACLES];
-        for (r, v) in refs.iter_mut().zip(verts.iter()) {
-            *r = v.as_slice();
-        }
         let n = msg.obstacles.len().min(SCENE_OBSTACLES);
         let Some(scene) = self.scene_slot(smoothing) else {
             return Err(PlanError::Grid);
         };
-        if let Err(e) = scene.rebuild(params, refs.get(..n).unwrap_or(&[])) {
+        // One obstacle's widened vertices at a time on the stack (0.2 KB), not all of them.
+        let widened = |i: usize| {
+            msg.obstacles
+                .get(i)
+                .map_or_else(Vertices::new, widen_vertices)
+        };
+        if let Err(e) = scene.rebuild_each(params, n, widened) {
             self.fresh_colony();
             return Err(PlanError::Scene(e));
         }
@@ -160,11 +192,13 @@ impl<K: Kernel> CorePlanner<K> {
     /// core's build context) is not added to `load_scene`'s.
     #[inline(never)]
     fn build_grid(&mut self) -> Result<(), GridError> {
-        let Work::Scene(scene) = &self.work else {
+        let Work::Scene(scene, solids) = &mut self.work else {
             return Err(GridError::Scene(SceneError::GridTooLarge));
         };
         // `Heuristic::Detour` with the core's default sharpness λ, as `host-sim plan` builds
         // it.
-        self.grid.build(scene, self.heuristic).map(|_| ())
+        self.grid
+            .build_in(scene, self.heuristic, solids)
+            .map(|_| ())
     }
 }

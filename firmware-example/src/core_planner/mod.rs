@@ -6,10 +6,11 @@
 //! All state is one [`CorePlanner`] value (`const fn new()`, all zero bytes, so a `static`
 //! holding it lands in `.bss`): a [`SmallGrid`] and one *work slot* that holds either the
 //! colony or, only while [`StepPlanner::load_scene`] runs (and while a finished plan is
-//! smoothed), the core [`Scene`](spacearm_core::scene::Scene), rebuilt in place there. The
-//! two are never needed at the same time (loading a scene discards any plan), and a scene is
-//! large (about 2.7 KB per obstacle with the core's hull capacity), so sharing the slot is
-//! what keeps it off the stack and the planner within 48 KB.
+//! smoothed), the core [`Scene`](spacearm_core::scene::Scene), rebuilt in place there (with
+//! the grid build's `f32` obstacle images beside it while the grid builds). The two are
+//! never needed at the same time (loading a scene discards any plan), and a scene is large
+//! (1,080 B per obstacle, plus 220 B of `f32` images), so sharing the slot is what keeps it
+//! off the stack and the planner within 48 KB.
 //!
 //! # Slices
 //!
@@ -54,11 +55,14 @@ use spacearm_core::reference::{SmallGrid, SmallPath};
 use spacearm_core::scene::SceneError;
 use spacearm_core::smooth::{SmoothError, Smoothed};
 
-use crate::capacity::{PATH_POINTS, PlannerScene, SCENE_OBSTACLES, SMOOTH_WAYPOINTS};
+use crate::capacity::{
+    OBSTACLE_FACES, PATH_POINTS, PlannerScene, SCENE_OBSTACLES, SMOOTH_WAYPOINTS,
+};
 use crate::planner::StepPlanner;
 use crate::protocol::{
     Algorithm, MAX_WAYPOINTS, MoverUpdate, PlanRequest, PlanState, Preset, SceneMsg,
 };
+use spacearm_core::geometry::filter::SolidF32;
 
 pub use load::scene_params;
 
@@ -134,7 +138,9 @@ impl core::error::Error for PlanError {}
 #[allow(clippy::large_enum_variant)] // it is a slot; both variants are big on purpose
 enum Work<K: Kernel> {
     Colony(ColonyOf<K>) = 0,
-    Scene(PlannerScene) = 1,
+    /// The scene and, for the grid build, its obstacles' `f32` filter images (0.2 KB each;
+    /// here rather than on the build's stack).
+    Scene(PlannerScene, Solids) = 1,
     /// While [`CorePlanner::smooth_best`] runs: the scene and the best path's world points
     /// (0.6 KB, kept here rather than on the stack; the pair is still smaller than the
     /// fixed-point colony).
@@ -143,6 +149,9 @@ enum Work<K: Kernel> {
 
 /// World points of a grid path.
 type PathPoints = Vec<[f64; 3], PATH_POINTS>;
+
+/// The grid build's `f32` images of the scene's obstacles ([`SmallGrid::build_in`]).
+pub(super) type Solids = [SolidF32<OBSTACLE_FACES>; SCENE_OBSTACLES];
 
 /// Where the planner is; `NoScene` is 0, so a new planner is all zero bytes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
