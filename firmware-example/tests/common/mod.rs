@@ -2,6 +2,8 @@
 //! loopback link type.
 #![allow(dead_code)] // each test file uses its own subset
 
+pub mod controller;
+
 use firmware_example::link::MemLink;
 use firmware_example::protocol::{
     Algorithm, CommandRef, EncodeScratch, FRAME_CRC, FrameReceiver, MAX_WIRE, PlanRequest, Preset,
