@@ -18,28 +18,23 @@
 //!    ([`choose_start`]) and then the tracker itself at the tracking period from the start it
 //!    chose (what `track` runs): the least tracked final drift is the plan.
 pub mod additive;
+mod candidates;
 mod colony;
 pub mod compare;
+mod context;
 pub mod costs;
 pub mod ground;
 mod look;
 pub mod report;
 
-use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 use spacearm_core::colony::{Fixed, Float};
-use spacearm_core::kinematics::{ArmShapes, BasePose, JointVector, Model};
 use spacearm_core::params::{Algorithm, KernelKind};
 use spacearm_core::reference::HostPath;
-use spacearm_core::tracking::{
-    ArmLawConfig, ArmScene, InitialConfig, Obstacle, Placement, TrackerConfig, solve_initial,
-};
 
 use crate::error::CliError;
 use crate::planner::{Outcome, Prepared, Request, outcome_of, run as run_length};
 
-use crate::scene_file::Workspace;
-use crate::tracking::{home_pose, place_obstacles};
 /// Most distinct best-paths-through-a-point (within the length bound) taken as candidates.
 pub const ARM_CORRIDORS: usize = 256;
 
@@ -49,155 +44,13 @@ pub const ADDITIVE_LADDER: [f64; 6] = [1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
 /// Most candidates the quick screen looks at (48 on the paper scene: 1.047°, 96: 0.994°).
 pub const SCREENED: usize = 96;
 
+pub use candidates::Candidate;
+use candidates::{OptCmp, push_distinct};
+use candidates::{candidate, moves_of};
 use colony::arm_colony;
 pub use compare::{Compared, compare};
+pub use context::{ArmContext, ArmWeights, placed};
 pub use costs::{ArmTable, HOST_ARM_LIVE, HostArmCosts, build_table};
-
-/// The arm objective's weights (the scene's `[objective]` table; defaults documented in
-/// docs/armplan.md).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ArmWeights {
-    /// Scene length units charged per degree of predicted composed base rotation.
-    pub attitude_per_deg: f64,
-    /// Scene length units charged per point whose configuration is a whole band too close.
-    pub clearance_weight: f64,
-    /// Width of the clearance band above the requirement (m).
-    pub band_m: f64,
-    /// Candidate paths checked by the tracker's look-ahead.
-    pub candidates: usize,
-    /// Longest accepted path, as a multiple of the shortest path (the grid optimum).
-    pub length_bound: f64,
-    /// Colony runs of the portfolio (seeds `seed`, `seed + 1`, ...).
-    pub runs: usize,
-}
-
-impl ArmWeights {
-    /// The defaults.
-    pub const DEFAULT: ArmWeights = ArmWeights {
-        attitude_per_deg: 0.5,
-        clearance_weight: 1.0,
-        band_m: 0.05,
-        candidates: 4,
-        length_bound: 1.10,
-        runs: 4,
-    };
-}
-
-impl Default for ArmWeights {
-    fn default() -> Self {
-        Self::DEFAULT
-    }
-}
-
-/// Everything the arm planner needs besides the grid.
-pub struct ArmContext<'a> {
-    /// The arm.
-    pub model: &'a Model<f64>,
-    /// The scene placed in the inertial frame.
-    pub placement: Placement<f64>,
-    /// The arm's shapes against the placed obstacles.
-    pub scene: ArmScene<'a, f64>,
-    /// The clearance every body keeps (m).
-    pub required: f64,
-    /// The nearest solution at the start (the branch every point's configuration is on).
-    pub q_start: JointVector<f64>,
-    /// The arm law.
-    pub law: ArmLawConfig<f64>,
-    /// Tracker settings of the look-ahead (its period is [`StartConfig::look_dt`]).
-    pub config: TrackerConfig<f64>,
-    /// Time held at the goal (s).
-    pub hold: f64,
-    /// The weights.
-    pub weights: ArmWeights,
-}
-
-/// The placement of `workspace` and the obstacles it places (owned by the caller, borrowed
-/// by [`ArmContext::new`]).
-pub fn placed(
-    file: &crate::scene_file::SceneFile,
-    workspace: &Workspace,
-) -> Result<(Placement<f64>, Vec<Obstacle<f64>>), CliError> {
-    let rot = Matrix3::from_fn(|i, j| workspace.rotation[i][j]);
-    let placement = Placement::new_checked(workspace.scale, Vector3::from(workspace.origin), rot)
-        .map_err(|e| file.workspace_error(&e.to_string()))?;
-    let obstacles = place_obstacles(file, &placement);
-    Ok((placement, obstacles))
-}
-
-impl<'a> ArmContext<'a> {
-    /// The context of `p`'s scene at `placement` (obstacles already placed).
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        p: &Prepared,
-        model: &'a Model<f64>,
-        shapes: &'a ArmShapes<f64>,
-        placement: Placement<f64>,
-        obstacles: &'a [Obstacle<f64>],
-        config: TrackerConfig<f64>,
-        hold: f64,
-        weights: ArmWeights,
-    ) -> Result<Self, CliError> {
-        let file = &p.file;
-        let fail = |e: spacearm_core::tracking::TrackError| {
-            CliError::input(format!("{}: {e}", file.path.display()))
-        };
-        let required = file.scene.params().clearance * placement.scale();
-        let scene = ArmScene::new_checked(shapes, obstacles, required).map_err(fail)?;
-        let s = p.grid.world(p.grid.start());
-        let first = placement.to_inertial(&Vector3::new(s.x, s.y, s.z));
-        // The start must be within reach before any configuration is solved there (the same
-        // check and message as `track`'s).
-        spacearm_core::tracking::check_reach(
-            model,
-            &BasePose::identity(),
-            &[first],
-            crate::tracking::REACH_FRACTION,
-        )
-        .map_err(|e| file.workspace_error(&e.to_string()))?;
-        let q_start = solve_initial(
-            model,
-            &BasePose::identity(),
-            &home_pose(),
-            &first,
-            &InitialConfig::reference(),
-        )
-        .map_err(|e| file.workspace_error(&e.to_string()))?
-        .q;
-        Ok(ArmContext {
-            model,
-            placement,
-            scene,
-            required,
-            q_start,
-            law: ArmLawConfig::reference(),
-            config,
-            hold,
-            weights,
-        })
-    }
-}
-
-/// One candidate path.
-#[derive(Clone, Debug)]
-pub struct Candidate {
-    /// Moves from the start.
-    pub moves: Vec<u8>,
-    /// Exact length (scene units).
-    pub length: f64,
-    /// Arm score beyond the length ([`spacearm_core::colony::ArmCosts::extra`]).
-    pub extra: f64,
-    /// Predicted composed base rotation from the disturbance maps (deg).
-    pub map_rotation_deg: f64,
-    /// The look-ahead's predicted final drift (deg), when checked and feasible.
-    pub look_ahead_deg: Option<f64>,
-    /// The final drift (deg) of the tracker at the tracking period from the look-ahead's
-    /// start posture, when checked and clear.
-    pub tracked_deg: Option<f64>,
-    /// Whether this is the length objective's own path.
-    pub is_length_plan: bool,
-    /// Whether this is the shortest path (the grid optimum).
-    pub is_shortest: bool,
-}
 
 /// What the arm planner chose.
 pub struct ArmPlan {
@@ -377,53 +230,6 @@ pub fn shortest_paths(
         .ok_or_else(|| CliError::internal("no grid optimum"))?;
     let length = spacearm_core::path::exact_length(&p.grid, shortest);
     Ok((corridors, length))
-}
-
-/// Appends the paths of `more` not yet in `met`.
-fn push_distinct(met: &mut Vec<Vec<u8>>, more: impl IntoIterator<Item = Vec<u8>>) {
-    for c in more {
-        if !met.contains(&c) {
-            met.push(c);
-        }
-    }
-}
-
-trait OptCmp {
-    fn total_cmp_opt(&self, other: &Self) -> std::cmp::Ordering;
-}
-
-impl OptCmp for Option<f64> {
-    fn total_cmp_opt(&self, other: &Self) -> std::cmp::Ordering {
-        self.unwrap_or(f64::INFINITY)
-            .total_cmp(&other.unwrap_or(f64::INFINITY))
-    }
-}
-
-fn candidate(p: &Prepared, costs: &HostArmCosts, moves: &[u8], is_length_plan: bool) -> Candidate {
-    let length = spacearm_core::path::exact_length(&p.grid, moves);
-    let q = costs.rotation(&p.grid, moves);
-    Candidate {
-        moves: moves.to_vec(),
-        length,
-        extra: costs.extra(&p.grid, moves),
-        map_rotation_deg: f64::from(spacearm_core::colony::rotation_angle(&q)).to_degrees(),
-        look_ahead_deg: None,
-        tracked_deg: None,
-        is_length_plan,
-        is_shortest: false,
-    }
-}
-
-/// The offsets of a path given by its points.
-fn moves_of(p: &Prepared, points: &[u32]) -> Vec<u8> {
-    points
-        .windows(2)
-        .filter_map(|w| {
-            (0..p.grid.offsets().count())
-                .find(|&o| p.grid.target(w[0], o) == w[1] && p.grid.mask(w[0]) >> o & 1 == 1)
-                .map(|o| o as u8)
-        })
-        .collect()
 }
 
 /// The planner's side of an arm plan, for a command's JSON (`"planner"`).
