@@ -37,6 +37,7 @@ pub mod jacobian;
 pub mod model;
 pub mod momentum;
 pub mod shapes;
+pub mod validate;
 
 pub use cholesky::{Cholesky, CholeskyError};
 pub use dh::{
@@ -45,12 +46,12 @@ pub use dh::{
 pub use dls::{DampingRule, DlsError, DlsSolution, damped_least_squares};
 pub use forward::{BasePose, ForwardKinematics, Frame};
 pub use generalized::{KinematicState, KinematicsError};
-pub use model::{
-    BaseInertia, Body, JointLimit, LinkInertia, MASS_RANGE, MAX_ANGLE, MAX_INERTIA, MAX_LENGTH,
-    MIN_BASE_INERTIA, Model, ModelError, ModelParams, Mount, Part,
-};
+pub use model::{BaseInertia, JointLimit, LinkInertia, Model, ModelParams, Mount};
 pub use momentum::MomentumMatrices;
 pub use shapes::{ArmShapes, BaseBox, LinkCapsule, PlacedShapes, ShapeError};
+pub use validate::{
+    Body, MASS_RANGE, MAX_ANGLE, MAX_INERTIA, MAX_LENGTH, MIN_BASE_INERTIA, ModelError, Part,
+};
 
 /// Largest inertial coordinate a position (of the base, of a placed scene's origin) may have
 /// (m). J* does not depend on where the base is; measured against the base at the origin it

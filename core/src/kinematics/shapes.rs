@@ -14,7 +14,7 @@ use core::fmt;
 
 use nalgebra::{RealField, Vector3};
 
-use super::model::Body;
+use super::validate::Body;
 use super::{ForwardKinematics, JOINTS};
 use crate::geometry::Capsule;
 
