@@ -39,7 +39,7 @@ use crate::scene_file::SceneFile;
 use rayon::prelude::*;
 use spacearm_core::params::Algorithm;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// `--format` values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -152,8 +152,9 @@ pub fn run(a: &PlotArgs) -> Result<Finished<PlotReport>, CliError> {
     let scene_fig = scene_figure(&p, seed, &paths, smoothed.as_ref());
     let mut files = Outputs::new();
     add_images(
-        a,
         &mut files,
+        a.format,
+        &a.out,
         &format!("{stem}-scene"),
         "scene figure",
         &scene_fig,
@@ -189,8 +190,9 @@ pub fn run(a: &PlotArgs) -> Result<Finished<PlotReport>, CliError> {
             )),
         };
         add_images(
-            a,
             &mut files,
+            a.format,
+            &a.out,
             &format!("{stem}-convergence"),
             "convergence figure",
             &fig,
@@ -277,19 +279,22 @@ fn scene_figure(
     }
 }
 
-fn add_images(
-    a: &PlotArgs,
+/// Writes `fig` as `DIR/STEM.svg` and/or `DIR/STEM.png`, as `format` asks, into `files`
+/// (SVG first): the one image writer of `plot`, `track --plot` and `simulate --plot`.
+pub(crate) fn add_images(
     files: &mut Outputs,
+    format: ImageFormat,
+    dir: &Path,
     stem: &str,
     what: &str,
     fig: &impl Figure,
 ) -> Result<(), CliError> {
-    if a.format != ImageFormat::Png {
+    if format != ImageFormat::Png {
         let svg = plot::svg(what, fig)?.into_bytes();
-        files.add(a.out.join(format!("{stem}.svg")), svg);
+        files.add(dir.join(format!("{stem}.svg")), svg);
     }
-    if a.format != ImageFormat::Svg {
-        files.add(a.out.join(format!("{stem}.png")), plot::png(what, fig)?);
+    if format != ImageFormat::Svg {
+        files.add(dir.join(format!("{stem}.png")), plot::png(what, fig)?);
     }
     Ok(())
 }

@@ -14,7 +14,7 @@ use spacearm_core::replan::LogHash;
 use crate::choice::parser;
 use crate::cli::CommonFlags;
 use crate::commands::ColonyFlags;
-use crate::commands::plot::{ImageFormat, file_stem};
+use crate::commands::plot::{ImageFormat, add_images, file_stem};
 use crate::error::CliError;
 use crate::files::{self, Outputs};
 use crate::output::{Finished, Report};
@@ -315,15 +315,5 @@ fn add_plots(
     let what = "motion figure";
     let fig = MotionFigure::of(p, sim, a.no_replan);
     let stem = format!("{}-motion", file_stem(&p.file.name));
-    if a.format != ImageFormat::Png {
-        let svg = crate::plot::svg(what, &fig)?.into_bytes();
-        files.add(dir.join(format!("{stem}.svg")), svg);
-    }
-    if a.format != ImageFormat::Svg {
-        files.add(
-            dir.join(format!("{stem}.png")),
-            crate::plot::png(what, &fig)?,
-        );
-    }
-    Ok(())
+    add_images(files, a.format, dir, &stem, what, &fig)
 }

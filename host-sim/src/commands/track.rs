@@ -26,7 +26,7 @@ pub use report::{ArmJson, ReachJson, TrackReport, WorkspaceJson};
 
 use crate::choice::parser;
 use crate::cli::CommonFlags;
-use crate::commands::plot::{ImageFormat, file_stem};
+use crate::commands::plot::{ImageFormat, add_images, file_stem};
 use crate::commands::v3;
 use crate::error::CliError;
 use crate::files::{self, Outputs};
@@ -287,15 +287,5 @@ fn add_plots(
         Some(r.required_clearance_m),
     )
     .ok_or_else(|| CliError::internal("the run has no samples to plot"))?;
-    if format != ImageFormat::Png {
-        let svg = crate::plot::svg(what, &fig)?.into_bytes();
-        files.add(dir.join(format!("{stem}-track.svg")), svg);
-    }
-    if format != ImageFormat::Svg {
-        files.add(
-            dir.join(format!("{stem}-track.png")),
-            crate::plot::png(what, &fig)?,
-        );
-    }
-    Ok(())
+    add_images(files, format, dir, &format!("{stem}-track"), what, &fig)
 }
