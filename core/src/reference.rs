@@ -141,12 +141,40 @@ pub(crate) mod testing {
     extern crate std;
     use super::{SmallGrid, paper_scene};
     use crate::params::Heuristic;
+    use crate::scene::{MainAxis, Scene, SceneParams};
     use std::boxed::Box;
 
     /// The paper scene's grid with heuristic `h` (on the heap: 36 KB).
     pub(crate) fn paper_grid(h: Heuristic) -> Box<SmallGrid> {
         let mut g = Box::new(SmallGrid::new());
         g.build(&paper_scene().unwrap(), h).unwrap();
+        g
+    }
+
+    /// An open box along x from the origin to `bounds_max`: unit spacing, no clearance.
+    pub(crate) fn open_params(
+        bounds_max: [f64; 3],
+        window: [u16; 2],
+        start: [f64; 3],
+        goal: [f64; 3],
+    ) -> SceneParams {
+        SceneParams {
+            main_axis: MainAxis::X,
+            bounds_min: [0.0; 3],
+            bounds_max,
+            spacing: [1.0; 3],
+            window,
+            clearance: 0.0,
+            start,
+            goal,
+        }
+    }
+
+    /// The grid of `params` with no obstacle, heuristic `h` (on the heap).
+    pub(crate) fn open_grid(params: SceneParams, h: Heuristic) -> Box<SmallGrid> {
+        let mut g = Box::new(SmallGrid::new());
+        g.build(&Scene::<1>::new_checked(params, &[]).unwrap(), h)
+            .unwrap();
         g
     }
 }

@@ -151,9 +151,11 @@ fn plan_optimal_is_the_grid_optimum_and_plans_are_repeatable() {
     assert_eq!((len * 1e4).round(), 244_600.0);
     assert_eq!(v["history"], serde_json::json!([]));
     assert_eq!(v["best_iteration"], 0);
-    let a = run(&[
+    // The same command twice: the same bits.
+    let scene = paper();
+    let args = [
         "plan",
-        paper().to_str().unwrap(),
+        scene.to_str().unwrap(),
         "--objective",
         "length",
         "--algorithm",
@@ -161,18 +163,8 @@ fn plan_optimal_is_the_grid_optimum_and_plans_are_repeatable() {
         "--seed",
         "9",
         "--json",
-    ]);
-    let b = run(&[
-        "plan",
-        paper().to_str().unwrap(),
-        "--objective",
-        "length",
-        "--algorithm",
-        "classic",
-        "--seed",
-        "9",
-        "--json",
-    ]);
+    ];
+    let (a, b) = (run(&args), run(&args));
     assert_eq!(json_of(&a)["hash"], json_of(&b)["hash"]);
     assert!(json_of(&a)["length"].as_f64().unwrap() >= len);
 }

@@ -6,8 +6,8 @@ use crate::geometry::{ConvexPolyhedron, Vec3, vec3};
 use crate::grid::Heuristic;
 use crate::law::quintic;
 use crate::motion::{Dynamic, MoverState, Movers, TimedPlan};
+use crate::reference::testing::{self, open_params};
 use crate::reference::{SmallColony, SmallGrid};
-use crate::scene::{MainAxis, Scene, SceneParams};
 
 extern crate std;
 use std::boxed::Box;
@@ -16,20 +16,8 @@ const ANTS: usize = crate::reference::SMALL_ANTS;
 const MOVES: usize = crate::reference::SMALL_MOVES;
 
 fn open_grid(h: Heuristic) -> Box<SmallGrid> {
-    let p = SceneParams {
-        main_axis: MainAxis::X,
-        bounds_min: [0.0; 3],
-        bounds_max: [12.0, 8.0, 6.0],
-        spacing: [1.0; 3],
-        window: [1, 1],
-        clearance: 0.0,
-        start: [0.0, 4.0, 3.0],
-        goal: [12.0, 4.0, 3.0],
-    };
-    let mut g = Box::new(SmallGrid::new());
-    g.build(&Scene::<1>::new_checked(p, &[]).unwrap(), h)
-        .unwrap();
-    g
+    let p = open_params([12.0, 8.0, 6.0], [1, 1], [0.0, 4.0, 3.0], [12.0, 4.0, 3.0]);
+    testing::open_grid(p, h)
 }
 
 /// A box of half-size `h` around `c`, inflated by 0.3.

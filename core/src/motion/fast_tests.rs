@@ -10,7 +10,8 @@ use super::*;
 use crate::geometry::ConvexPolyhedron;
 use crate::grid::Heuristic;
 use crate::reference::SmallGrid;
-use crate::scene::{MainAxis, Scene, SceneParams};
+use crate::reference::testing::{open_grid, open_params};
+use crate::scene::{MainAxis, SceneParams};
 use proptest::prelude::*;
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro128PlusPlus;
@@ -24,23 +25,14 @@ use std::vec::Vec;
 fn grids() -> &'static [Box<SmallGrid>; 2] {
     static GRIDS: OnceLock<[Box<SmallGrid>; 2]> = OnceLock::new();
     GRIDS.get_or_init(|| {
-        let build = |p: SceneParams| {
-            let mut g = Box::new(SmallGrid::new());
-            g.build(&Scene::<1>::new_checked(p, &[]).unwrap(), Heuristic::Ratio)
-                .unwrap();
-            g
-        };
+        let build = |p: SceneParams| open_grid(p, Heuristic::Ratio);
         [
-            build(SceneParams {
-                main_axis: MainAxis::X,
-                bounds_min: [0.0; 3],
-                bounds_max: [10.0, 8.0, 6.0],
-                spacing: [1.0; 3],
-                window: [2, 2],
-                clearance: 0.0,
-                start: [0.0, 4.0, 3.0],
-                goal: [10.0, 4.0, 3.0],
-            }),
+            build(open_params(
+                [10.0, 8.0, 6.0],
+                [2, 2],
+                [0.0, 4.0, 3.0],
+                [10.0, 4.0, 3.0],
+            )),
             build(SceneParams {
                 main_axis: MainAxis::StartGoal,
                 bounds_min: [0.0; 3],

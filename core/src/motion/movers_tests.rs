@@ -6,7 +6,7 @@ use crate::geometry::{ConvexPolyhedron, Vec3, vec3};
 use crate::grid::Heuristic;
 use crate::law::quintic;
 use crate::reference::SmallGrid;
-use crate::scene::{MainAxis, Scene, SceneParams};
+use crate::reference::testing::{self, open_params};
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro128PlusPlus;
 
@@ -15,20 +15,8 @@ use std::boxed::Box;
 use std::vec::Vec;
 
 fn open_grid() -> Box<SmallGrid> {
-    let p = SceneParams {
-        main_axis: MainAxis::X,
-        bounds_min: [0.0; 3],
-        bounds_max: [10.0, 8.0, 6.0],
-        spacing: [1.0; 3],
-        window: [2, 2],
-        clearance: 0.0,
-        start: [0.0, 4.0, 3.0],
-        goal: [10.0, 4.0, 3.0],
-    };
-    let mut g = Box::new(SmallGrid::new());
-    g.build(&Scene::<1>::new_checked(p, &[]).unwrap(), Heuristic::Ratio)
-        .unwrap();
-    g
+    let p = open_params([10.0, 8.0, 6.0], [2, 2], [0.0, 4.0, 3.0], [10.0, 4.0, 3.0]);
+    testing::open_grid(p, Heuristic::Ratio)
 }
 
 fn uniform(rng: &mut Xoshiro128PlusPlus, lo: f64, hi: f64) -> f64 {

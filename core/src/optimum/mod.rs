@@ -174,27 +174,17 @@ impl<const N: usize> Default for GridOptimum<N> {
 mod tests {
     use super::*;
     use crate::grid::Heuristic;
+    use crate::reference::testing::{open_grid, open_params};
     use crate::reference::{SmallGrid, SmallOptimum, SmallPath};
-    use crate::scene::{MainAxis, Scene, SceneParams};
 
     extern crate std;
     use std::boxed::Box;
 
     fn open_scene(start: [f64; 3], goal: [f64; 3]) -> Box<SmallGrid> {
-        let p = SceneParams {
-            main_axis: MainAxis::X,
-            bounds_min: [0.0; 3],
-            bounds_max: [6.0, 4.0, 4.0],
-            spacing: [1.0; 3],
-            window: [1, 1],
-            clearance: 0.0,
-            start,
-            goal,
-        };
-        let mut g = Box::new(SmallGrid::new());
-        g.build(&Scene::<1>::new_checked(p, &[]).unwrap(), Heuristic::Ratio)
-            .unwrap();
-        g
+        open_grid(
+            open_params([6.0, 4.0, 4.0], [1, 1], start, goal),
+            Heuristic::Ratio,
+        )
     }
 
     #[test]

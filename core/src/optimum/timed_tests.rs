@@ -6,8 +6,8 @@ use crate::colony::{ColonyConfig, Preset, TimedAnts, TimedConfig};
 use crate::geometry::{ConvexPolyhedron, vec3};
 use crate::grid::Heuristic;
 use crate::motion::{Dynamic, MoverState, Movers, TimedPlan};
+use crate::reference::testing::{open_grid, open_params};
 use crate::reference::{SmallColony, SmallGrid};
-use crate::scene::{MainAxis, Scene, SceneParams};
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro128PlusPlus;
 
@@ -17,20 +17,10 @@ use std::vec;
 use std::vec::Vec;
 
 fn grid(bounds_max: [f64; 3], window: [u16; 2], start: [f64; 3], goal: [f64; 3]) -> Box<SmallGrid> {
-    let p = SceneParams {
-        main_axis: MainAxis::X,
-        bounds_min: [0.0; 3],
-        bounds_max,
-        spacing: [1.0; 3],
-        window,
-        clearance: 0.0,
-        start,
-        goal,
-    };
-    let mut g = Box::new(SmallGrid::new());
-    g.build(&Scene::<1>::new_checked(p, &[]).unwrap(), Heuristic::Ratio)
-        .unwrap();
-    g
+    open_grid(
+        open_params(bounds_max, window, start, goal),
+        Heuristic::Ratio,
+    )
 }
 
 fn cube(c: [f64; 3], h: f64) -> ConvexPolyhedron {

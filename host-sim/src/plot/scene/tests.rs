@@ -4,17 +4,10 @@ use super::*;
 
 #[test]
 fn a_frustum_has_twelve_edges_and_a_tetrahedron_six() {
-    let frustum = ConvexPolyhedron::from_vertices(&[
-        [4., 4., 1.],
-        [4., 8., 1.],
-        [8., 4., 1.],
-        [8., 8., 1.],
-        [5., 5., 4.],
-        [7., 5., 4.],
-        [5., 7., 4.],
-        [7., 7., 4.],
-    ])
-    .unwrap();
+    // The paper's first obstacle: a square frustum (its numbers are the core's, the code
+    // under test is the plot's edge finder).
+    let frustum =
+        ConvexPolyhedron::from_vertices(&spacearm_core::reference::PAPER_OBSTACLES[0]).unwrap();
     let edges = hull_edges(&frustum);
     assert_eq!(edges.len(), 12);
     // No diagonal of a face: every edge is axis-aligned in x or y, or a slanted side.
