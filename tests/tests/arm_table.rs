@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use host_sim::armplan::costs::arm_points;
+use host_sim::armplan::costs::{arm_points, arm_points_weighted};
 use host_sim::armplan::{ArmContext, ArmWeights, placed};
 use host_sim::model_file::load_model_file;
 use host_sim::planner::Prepared;
@@ -161,19 +161,7 @@ fn a_point_beyond_reach_is_charged_as_unreachable() {
                 clearance_weight: cw,
                 band,
             };
-            assert!(
-                ArmPoints::new_checked(
-                    ctx.model,
-                    &ctx.placement,
-                    &ctx.scene,
-                    &ctx.law,
-                    &ctx.config,
-                    ctx.q_start,
-                    bad
-                )
-                .is_err(),
-                "{cw} {band}"
-            );
+            assert!(arm_points_weighted(ctx, bad).is_err(), "{cw} {band}");
         }
     });
 }

@@ -39,6 +39,15 @@ pub fn arm_points<'s>(
         clearance_weight: ctx.weights.clearance_weight,
         band: ctx.weights.band_m,
     };
+    arm_points_weighted(ctx, weights)
+}
+
+/// [`arm_points`] with the clearance cost's `weights` given instead of the context's (the
+/// core refuses bad ones).
+pub fn arm_points_weighted<'s>(
+    ctx: &'s ArmContext<'_>,
+    weights: PointWeights<f64>,
+) -> Result<ArmPoints<'s, 's, f64>, spacearm_core::tracking::TrackError> {
     ArmPoints::new_checked(
         ctx.model,
         &ctx.placement,
