@@ -168,3 +168,14 @@ pub fn paper_raw() -> RawScene {
         ],
     }
 }
+
+/// The paper's obstacles on a coarse start-goal frame (spacing 2.5, window 2) that fits the
+/// core's `SmallGrid`.
+pub fn coarse_start_goal() -> RawScene {
+    RawScene {
+        axis: Axis::StartGoal,
+        spacing: [2.5, 2.5, 2.5],
+        window: [2, 2],
+        ..paper_raw()
+    }
+}

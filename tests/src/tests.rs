@@ -7,15 +7,7 @@ fn frustum_hull_has_six_faces_and_cube_six() {
     let raw = paper_raw();
     let h = Hull::new(&raw.obstacles[0], 0.0).unwrap();
     assert_eq!(h.faces.len(), 6);
-    let cube: Vec<P3> = (0..8)
-        .map(|c| {
-            [
-                f64::from(c & 1),
-                f64::from((c >> 1) & 1),
-                f64::from((c >> 2) & 1),
-            ]
-        })
-        .collect();
+    let cube = unit_cube();
     let h = Hull::new(&cube, 0.5).unwrap();
     assert_eq!(h.faces.len(), 6);
     assert_eq!(h.point([1.4, 0.5, 0.5], 1e-9), Verdict::Hit);
@@ -37,15 +29,7 @@ fn degenerate_hulls_are_refused() {
 
 #[test]
 fn segment_clip_handles_touching_and_parallel_segments() {
-    let cube: Vec<P3> = (0..8)
-        .map(|c| {
-            [
-                f64::from(c & 1),
-                f64::from((c >> 1) & 1),
-                f64::from((c >> 2) & 1),
-            ]
-        })
-        .collect();
+    let cube = unit_cube();
     let h = Hull::new(&cube, 0.0).unwrap();
     use Verdict::{Ambiguous, Clear, Hit};
     #[rustfmt::skip]
@@ -76,4 +60,17 @@ fn start_goal_lattice_is_orthonormal_and_hits_both_ends() {
     }
     assert!(dist(l.world(0, 0, 0), raw.start) < 1e-12);
     assert!(dist(l.world(l.last_plane, 0, 0), raw.goal) < 1e-9);
+}
+
+/// The corners of the unit cube, corner `c` at the bits of `c` (x: bit 0, y: 1, z: 2).
+fn unit_cube() -> Vec<P3> {
+    (0..8)
+        .map(|c| {
+            [
+                f64::from(c & 1),
+                f64::from((c >> 1) & 1),
+                f64::from((c >> 2) & 1),
+            ]
+        })
+        .collect()
 }

@@ -14,22 +14,12 @@ use spacearm_core::optimum::GridOptimum;
 use spacearm_core::reference::{SMALL_POINTS, SmallGrid, SmallPath};
 use spacearm_tests::bridge::{self, world_points};
 use spacearm_tests::runs::{self, SmallColonyOf};
-use spacearm_tests::{Axis, Checker, RawScene, paper_raw};
+use spacearm_tests::{Axis, Checker, RawScene, coarse_start_goal, paper_raw};
 
 fn optimum(grid: &SmallGrid) -> f64 {
     let mut dp = Box::new(GridOptimum::<SMALL_POINTS>::new());
     let p: SmallPath = dp.solve(grid).unwrap();
     p.length()
-}
-
-/// The paper's obstacles on a coarse start-goal frame that fits [`SmallGrid`].
-fn coarse_start_goal() -> RawScene {
-    RawScene {
-        axis: Axis::StartGoal,
-        spacing: [2.5, 2.5, 2.5],
-        window: [2, 2],
-        ..paper_raw()
-    }
 }
 
 fn configs() -> Vec<(&'static str, ColonyConfig)> {

@@ -15,16 +15,9 @@
 use spacearm_core::grid::Heuristic;
 use spacearm_core::reference::SmallGrid;
 use spacearm_tests::bridge;
-use spacearm_tests::{Axis, Checker, Graph, P3, RawScene, Verdict, dist, paper_raw};
-
-fn coarse_start_goal() -> RawScene {
-    RawScene {
-        axis: Axis::StartGoal,
-        spacing: [2.5, 2.5, 2.5],
-        window: [2, 2],
-        ..paper_raw()
-    }
-}
+use spacearm_tests::{
+    Axis, Checker, Graph, P3, RawScene, Verdict, coarse_start_goal, dist, paper_raw,
+};
 
 fn w(grid: &SmallGrid, g: u32) -> P3 {
     let p = grid.world(g);
