@@ -19,7 +19,6 @@ fn main() {
 
 #[cfg(all(target_os = "none", board_mps2_an386))]
 mod target {
-    use cortex_m_rt::entry;
     use firmware_example::core_planner::CorePlanner;
     use firmware_example::qemu::arm::{self, ArmTable};
     use firmware_example::qemu::{self, FwError, memory_report_budgets};
@@ -35,16 +34,13 @@ mod target {
     /// `f64`).
     const ARM_STACK_BUDGET: usize = 32 * 1024;
 
-    firmware_example::qemu_failure_handlers!();
-
-    #[entry]
-    fn main() -> ! {
-        // The planner (all zero bytes, in .bss) and the arm table (in .data), handed to
-        // `main` as `&'static mut` by cortex-m-rt.
-        static mut PLANNER: Planner = Planner::new();
-        static mut TABLE: ArmTable = ArmTable::new();
-        qemu::image("arm", || run(PLANNER, TABLE))
-    }
+    // The planner (all zero bytes, in .bss) and the arm table (in .data).
+    firmware_example::qemu_image!(
+        "arm",
+        run,
+        PLANNER: Planner = Planner::new(),
+        TABLE: ArmTable = ArmTable::new(),
+    );
 
     fn run(planner: &'static mut Planner, table: &'static mut ArmTable) -> Result<(), FwError> {
         let planner = core::hint::black_box(planner);

@@ -15,21 +15,12 @@ fn main() {
 
 #[cfg(target_os = "none")]
 mod target {
-    use cortex_m_rt::entry;
     use firmware_example::core_planner::CorePlanner;
-    use firmware_example::qemu::{self, FwError, measure, memory_report};
+    use firmware_example::qemu::{FwError, measure, memory_report};
 
     type Planner = CorePlanner<spacearm_core::colony::Fixed>;
 
-    firmware_example::qemu_failure_handlers!();
-
-    #[entry]
-    fn main() -> ! {
-        // The planner's whole state (all zero bytes: in .bss, never on the stack), handed to
-        // `main` as `&'static mut` by cortex-m-rt.
-        static mut PLANNER: Planner = Planner::new();
-        qemu::image("bench", || run(PLANNER))
-    }
+    firmware_example::qemu_image!("bench", run, PLANNER: Planner = Planner::new());
 
     fn run(planner: &'static mut Planner) -> Result<(), FwError> {
         // Behind an opaque pointer, as the control loop reaches it: the optimiser must not

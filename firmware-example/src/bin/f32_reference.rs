@@ -18,22 +18,13 @@ fn main() {
 
 #[cfg(target_os = "none")]
 mod target {
-    use cortex_m_rt::entry;
     use cortex_m_semihosting::hprintln;
     use firmware_example::core_planner::CorePlanner;
-    use firmware_example::qemu::{self, FwError, measure, memory_report, plan};
+    use firmware_example::qemu::{FwError, measure, memory_report, plan};
 
     type Planner = CorePlanner<spacearm_core::colony::Float>;
 
-    firmware_example::qemu_failure_handlers!();
-
-    #[entry]
-    fn main() -> ! {
-        // The planner's whole state (all zero bytes: in .bss, never on the stack), handed to
-        // `main` as `&'static mut` by cortex-m-rt.
-        static mut PLANNER: Planner = Planner::new();
-        qemu::image("f32-reference", || run(PLANNER))
-    }
+    firmware_example::qemu_image!("f32-reference", run, PLANNER: Planner = Planner::new());
 
     fn run(planner: &'static mut Planner) -> Result<(), FwError> {
         hprintln!(

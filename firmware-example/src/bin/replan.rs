@@ -16,7 +16,6 @@ fn main() {
 
 #[cfg(target_os = "none")]
 mod target {
-    use cortex_m_rt::entry;
     use firmware_example::core_planner::CorePlanner;
     use firmware_example::qemu::replan::{self, LinkState};
     use firmware_example::qemu::{self, FwError, memory_report_with};
@@ -24,17 +23,14 @@ mod target {
 
     type Planner = CorePlanner<spacearm_core::colony::Fixed>;
 
-    firmware_example::qemu_failure_handlers!();
-
-    #[entry]
-    fn main() -> ! {
-        // The planner's and the loop's whole state (all zero bytes: in .bss, never on the
-        // stack), handed to `main` as `&'static mut` by cortex-m-rt.
-        static mut PLANNER: Planner = Planner::new();
-        static mut STATE: ReplanState = ReplanState::new();
-        static mut LINK: LinkState = LinkState::new();
-        qemu::image("replan", || run(PLANNER, STATE, LINK))
-    }
+    // The planner's and the loop's whole state (all zero bytes: in .bss).
+    firmware_example::qemu_image!(
+        "replan",
+        run,
+        PLANNER: Planner = Planner::new(),
+        STATE: ReplanState = ReplanState::new(),
+        LINK: LinkState = LinkState::new(),
+    );
 
     fn run(
         planner: &'static mut Planner,

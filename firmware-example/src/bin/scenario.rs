@@ -22,7 +22,6 @@ fn main() {
 mod target {
     use core::convert::Infallible;
 
-    use cortex_m_rt::entry;
     use cortex_m_semihosting::hprintln;
     use embedded_hal::digital::{ErrorType, OutputPin};
     use firmware_example::app::{AppBuffers, Controller};
@@ -35,7 +34,7 @@ mod target {
         PlanState, Reply, RxEvent, WaypointsMsg, decode_reply, encode_command,
     };
     use firmware_example::qemu::plan::{PRESETS, Run, check_grid, print_plan, smooth_and_report};
-    use firmware_example::qemu::{self, FwError, SEEDS, memory_report};
+    use firmware_example::qemu::{FwError, SEEDS, memory_report};
 
     type Planner = CorePlanner<spacearm_core::colony::Fixed>;
     /// Link queues. Ground->fw: the ground streams a frame as space frees (as a UART feeds
@@ -45,8 +44,6 @@ mod target {
 
     /// Periods allowed for one plan or one upload before the image fails (bounded loops).
     const MAX_PERIODS: u32 = 100_000;
-
-    firmware_example::qemu_failure_handlers!();
 
     /// Busy indicator: the QEMU boards' LEDs are not visible here, so this pin records what a
     /// scope would see: the number of high pulses.
@@ -149,16 +146,15 @@ mod target {
 
     type Ctl = Controller<'static, Planner, CountingPin, &'static mut Link>;
 
-    #[entry]
-    fn main() -> ! {
-        // cortex-m-rt hands these to `main` as `&'static mut` (it runs once): all zero bytes,
-        // in .bss, never on the stack.
-        static mut PLANNER: Planner = Planner::new();
-        static mut APP_BUFS: AppBuffers = AppBuffers::new();
-        static mut LINK: Link = Link::new();
-        static mut GROUND: Ground = Ground::new();
-        qemu::image("scenario", || run(PLANNER, APP_BUFS, LINK, GROUND))
-    }
+    // All zero bytes, in .bss.
+    firmware_example::qemu_image!(
+        "scenario",
+        run,
+        PLANNER: Planner = Planner::new(),
+        APP_BUFS: AppBuffers = AppBuffers::new(),
+        LINK: Link = Link::new(),
+        GROUND: Ground = Ground::new(),
+    );
 
     fn run(
         planner: &'static mut Planner,

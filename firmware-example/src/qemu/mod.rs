@@ -158,6 +158,24 @@ macro_rules! qemu_failure_handlers {
     };
 }
 
+/// Defines a QEMU image's entry point and its failure handlers
+/// ([`qemu_failure_handlers`]): `main` declares the image's whole state as `static mut`s,
+/// which cortex-m-rt hands to it as `&'static mut` (`main` runs once; zero bytes land in
+/// .bss, an initial image in .data, never on the stack), and runs `run(state, …)` through
+/// [`image`] (the `BOOT` line, the verdict, the exit status).
+#[macro_export]
+macro_rules! qemu_image {
+    ($name:literal, $run:ident, $($state:ident: $ty:ty = $init:expr),+ $(,)?) => {
+        $crate::qemu_failure_handlers!();
+
+        #[cortex_m_rt::entry]
+        fn main() -> ! {
+            $(static mut $state: $ty = $init;)+
+            $crate::qemu::image($name, || $run($($state),+))
+        }
+    };
+}
+
 /// Prints the `MEM` and `STACK` lines and checks the budgets: planner state, stack high
 /// water, stack headroom, flash. With `reference` (the f32 image, which exists for counts
 /// and the f32 comparison) the planner and headroom budgets are reported, not failed.
