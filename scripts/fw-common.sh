@@ -45,6 +45,18 @@ fw_llvm_bin() {
     echo "$sysroot/lib/rustlib/$host/bin"
 }
 
+# Sets `begin` and `end` to the addresses (0x...) of the instruction-count markers
+# spacearm_mark_begin and spacearm_mark_end in ELF $1 (llvm-nm, else the system's nm); exits
+# when either is missing.
+fw_markers() {
+    local elf="$1" nm
+    nm="$(fw_llvm_bin)/llvm-nm"
+    [[ -x "$nm" ]] || nm=nm
+    begin="$("$nm" "$elf" | awk '$3 == "spacearm_mark_begin" { print "0x" $1 }')"
+    end="$("$nm" "$elf" | awk '$3 == "spacearm_mark_end" { print "0x" $1 }')"
+    [[ -n "$begin" && -n "$end" ]] || { echo "marker symbols not found in $elf" >&2; exit 1; }
+}
+
 fw_qemu_args() {
     echo "-machine $FW_MACHINE -cpu $FW_CPU -nographic -semihosting-config enable=on,target=native"
 }

@@ -42,12 +42,7 @@ features=()
 fw_build "$image" "${features[@]}"
 elf="$(fw_elf "$image")"
 
-nm="$(fw_llvm_bin)/llvm-nm"
-[[ -x "$nm" ]] || nm=nm
-addr() { "$nm" "$elf" | awk -v s="$1" '$3 == s { print "0x" $1 }'; }
-begin="$(addr spacearm_mark_begin)"
-end="$(addr spacearm_mark_end)"
-[[ -n "$begin" && -n "$end" ]] || { echo "marker symbols not found in $elf" >&2; exit 1; }
+fw_markers "$elf"
 
 log="$(mktemp)"
 out="$(mktemp)"

@@ -31,10 +31,7 @@ plugin="$("$fw_root/tools/qemu-insn-plugin/build.sh" "$fw_target_dir/qemu-insn-p
 fw_build "$image"
 elf="$(fw_elf "$image")"
 bin="$(fw_llvm_bin)"
-addr() { "$bin/llvm-nm" "$elf" | awk -v s="$1" '$3 == s { print "0x" $1 }'; }
-begin="$(addr spacearm_mark_begin)"
-end="$(addr spacearm_mark_end)"
-[[ -n "$begin" && -n "$end" ]] || { echo "marker symbols not found in $elf" >&2; exit 1; }
+fw_markers "$elf"
 
 prof="$fw_target_dir/fw-profile-$FW_LABEL-$kernel-$segment.txt"
 log="$(mktemp)"
