@@ -194,30 +194,10 @@ mod tests {
         let w = vec3([0.0, 1.0, 0.0]);
         let (a, b) = (vec3([-1.0, 3.0, 0.5]), vec3([2.0, 3.0, 0.5]));
         let u = b - a;
-        assert!(rect_hits(
-            c.faces(),
-            &w,
-            &a,
-            &u,
-            rect([0.0, 1.0], [0.0, 5.0]),
-            0.0
-        ));
-        assert!(!rect_hits(
-            c.faces(),
-            &w,
-            &a,
-            &u,
-            rect([0.0, 1.0], [0.0, 1.9]),
-            0.0
-        ));
+        let hits = |s: [f64; 2], t: [f64; 2]| rect_hits(c.faces(), &w, &a, &u, rect(s, t), 0.0);
+        assert!(hits([0.0, 1.0], [0.0, 5.0]));
+        assert!(!hits([0.0, 1.0], [0.0, 1.9]));
         // Only the first third of the segment (x < 0): never inside.
-        assert!(!rect_hits(
-            c.faces(),
-            &w,
-            &a,
-            &u,
-            rect([0.0, 0.3], [0.0, 5.0]),
-            0.0
-        ));
+        assert!(!hits([0.0, 0.3], [0.0, 5.0]));
     }
 }
