@@ -35,6 +35,7 @@ pub mod clearance_ref;
 pub mod cli;
 pub mod evaluate;
 pub mod frames;
+pub mod frames_ref;
 pub mod fuzz;
 pub mod fw_replan;
 mod graph;
