@@ -17,6 +17,9 @@
 //!    the nearest start; the best screened few get the start-posture look-ahead
 //!    ([`choose_start`]) and then the tracker itself at the tracking period from the start it
 //!    chose (what `track` runs): the least tracked final drift is the plan.
+//!
+//! This file is that sequence ([`plan_arm`]); the weights and the context it reads are
+//! `context.rs`, one candidate's figures and the candidate list `candidates.rs`.
 pub mod additive;
 mod candidates;
 mod colony;
