@@ -22,6 +22,12 @@
 use crate::grid::Grid;
 use crate::motion::{Dynamic, MotionError, TimedPlan, Timing, Waypoint};
 
+mod colony;
+mod session;
+
+pub use colony::{ColonyRun, ColonySlices};
+pub use session::{Outcome, Phase, Session, SessionError, Slice, SlicePlanner, Update};
+
 /// The loop's numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoopConfig {
@@ -311,6 +317,12 @@ impl Clone for LogHash {
     /// The same digest so far (FNV-1a's state is its current value).
     fn clone(&self) -> Self {
         LogHash(fnv::FnvHasher::with_key(self.finish()))
+    }
+}
+
+impl core::fmt::Debug for LogHash {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "LogHash({:016x})", self.finish())
     }
 }
 

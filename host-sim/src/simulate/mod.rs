@@ -3,8 +3,9 @@
 //! Before `t = 0` the planner makes a full plan from the start against the obstacles'
 //! places and velocities of `t = 0`. With replanning, every `[replan] period` it receives
 //! their current places and velocities (velocity changes are learned only here: the
-//! surprises), the core's [`Closed`] loop commits the unit in progress, the planner replans
-//! warm from its end, and the loop adopts or falls back. Without (`--no-replan`), the first
+//! surprises), and the core's step-wise loop ([`Session`], the firmware's too) commits the
+//! unit in progress, replans warm from its end (all of the replan's slices at once here),
+//! and adopts or falls back. Without (`--no-replan`), the first
 //! plan is executed as it is. Afterwards the executed motion is sampled against the true
 //! motion ([`clearance`]).
 
@@ -15,11 +16,11 @@ use crate::error::CliError;
 use crate::scene_motion::Motion;
 use clearance::{Body, Clearance, Executed, least_clearance};
 use indicatif::ProgressBar;
-use planner::{HostMovers, HostPlan, TimedPlanner};
+use planner::{HostMovers, TimedPlanner};
 use spacearm_core::law;
 use spacearm_core::motion::{Dynamic, MoverState, Timing, Waypoint};
 use spacearm_core::reference::{HOST_MOVES, HostGrid};
-use spacearm_core::replan::{Adopted, Closed, LoopStats};
+use spacearm_core::replan::{Adopted, LoopStats, Outcome, Session, SessionError, Update};
 use spacearm_core::scene::Scene;
 use std::time::Instant;
 
@@ -75,7 +76,8 @@ pub fn movers_for(grid: &HostGrid, motion: &Motion) -> Result<Box<HostMovers>, C
     Ok(m)
 }
 
-/// Runs the closed loop (or, with `replan` false, the plan-once baseline).
+/// Runs the closed loop (or, with `replan` false, the plan-once baseline): the core's
+/// [`Session`], the same loop the firmware runs.
 pub fn simulate(
     grid: &HostGrid,
     scene: &Scene,
@@ -88,59 +90,76 @@ pub fn simulate(
     let timing = *movers.timing();
     let cfg = motion.loop_config;
     let limit = time_limit(grid, motion);
-    let bad = |e: spacearm_core::motion::MotionError| CliError::internal(e.to_string());
-    movers.predict(0.0, &states_at(motion, 0.0)).map_err(bad)?;
+    let bad = |e: SessionError| CliError::internal(e.to_string());
+    let mut session: Session<HOST_MOVES> = Session::new(cfg);
+    let states = states_at(motion, 0.0);
     if replan {
-        let before = timing.bucket_at_or_after(cfg.period);
-        movers
-            .guard(cfg.surprise, before, cfg.period)
+        session
+            .update(grid, &mut movers, planner, 0.0, &states)
             .map_err(bad)?;
+    } else {
+        // The baseline plans against the prediction of t = 0 without the surprise guard.
+        let bad = |e: spacearm_core::motion::MotionError| CliError::internal(e.to_string());
+        movers.predict(0.0, &states).map_err(bad)?;
     }
     let clock = Instant::now();
-    let first = planner.cold(grid, &movers, grid.start(), 0);
+    if session
+        .start(grid, &*movers, planner, grid.start())
+        .map_err(bad)?
+        .is_err()
+    {
+        session.hold(grid.start());
+    }
+    run_slices(&mut session, grid, &movers, planner)?;
     let first_ms = clock.elapsed().as_secs_f64() * 1e3;
     let mut events = Vec::new();
-    if first.is_none() {
+    if session.outcome() == Some(Outcome::Cold(false)) {
         events.push("t=0: no safe plan from the start: holding".to_string());
     }
-    let mut closed: Closed<HOST_MOVES> = Closed::new(first, grid.start(), cfg);
     let mut log: Vec<Waypoint> = Vec::new();
     let mut replan_ms = Vec::new();
     let mut late = 0;
     for n in 1u32.. {
         let t = f64::from(n) * cfg.period;
+        let Some(closed) = session.closed() else {
+            break;
+        };
         if !replan || t > limit || closed.is_final(grid, &timing, t) {
             break;
         }
         bar.set_position(u64::from(n));
-        movers.predict(t, &states_at(motion, t)).map_err(bad)?;
-        let before = closed.guard_before(&timing, t);
-        movers
-            .guard(cfg.surprise, before, cfg.period)
-            .map_err(bad)?;
-        let Some(req) = closed.cut(grid, &*movers, t) else {
+        let clock = Instant::now();
+        let update = session.update(grid, &mut movers, planner, t, &states_at(motion, t));
+        let Update::Replanning(req) = update.map_err(bad)? else {
             break;
         };
-        log.extend(closed.committed(grid, &timing));
-        let clock = Instant::now();
-        let plan: Option<HostPlan> = planner.warm(grid, &movers, req.origin, req.start);
+        if let Some(c) = session.closed() {
+            log.extend(c.committed(grid, &timing));
+        }
+        run_slices(&mut session, grid, &movers, planner)?;
         replan_ms.push(clock.elapsed().as_secs_f64() * 1e3);
         let where_ = fmt_point(grid, req.origin);
-        if closed.stats().late > late {
+        if session.stats().late > late {
             events.push(format!(
                 "t={t}: replan late: holding at {where_} until {:.3} s for it",
                 timing.at(req.start)
             ));
         }
-        late = closed.stats().late;
-        match closed.adopt(grid, &*movers, plan.as_ref()) {
-            Adopted::Replanned => {}
-            Adopted::KeptOld => events.push(format!("t={t}: no new plan: kept the previous one")),
-            Adopted::Held => events.push(format!("t={t}: no safe plan: holding at {where_}")),
+        late = session.stats().late;
+        match session.outcome() {
+            Some(Outcome::Replan(Adopted::KeptOld)) => {
+                events.push(format!("t={t}: no new plan: kept the previous one"))
+            }
+            Some(Outcome::Replan(Adopted::Held)) => {
+                events.push(format!("t={t}: no safe plan: holding at {where_}"))
+            }
+            _ => {}
         }
     }
     bar.finish_and_clear();
-    log.extend(closed.waypoints(grid, &timing));
+    if let Some(c) = session.closed() {
+        log.extend(c.waypoints(grid, &timing));
+    }
     let reached = log.last().is_some_and(|w| w.point == grid.goal());
     let mut executed: Vec<Executed> = log.iter().map(|w| executed(grid, w)).collect();
     let time_s = if reached {
@@ -158,13 +177,28 @@ pub fn simulate(
         executed,
         reached,
         time_s,
-        stats: closed.stats(),
+        stats: session.stats(),
         dropped: planner.dropped(),
         first_ms,
         replan_ms,
         events,
         clearance,
     })
+}
+
+/// Steps the running plan or replan to its end (the host does all its slices at once).
+fn run_slices(
+    session: &mut Session<HOST_MOVES>,
+    grid: &HostGrid,
+    movers: &HostMovers,
+    planner: &mut dyn TimedPlanner,
+) -> Result<(), CliError> {
+    while session.is_planning() {
+        session
+            .step(grid, movers, planner)
+            .map_err(|e| CliError::internal(e.to_string()))?;
+    }
+    Ok(())
 }
 
 fn executed(grid: &HostGrid, w: &Waypoint) -> Executed {

@@ -1,10 +1,12 @@
-//! The planners of a simulation: a timed colony (cold at `t = 0`, warm at every update) or
-//! the time-expanded optimum, behind one trait.
+//! The planners of a simulation: a timed colony (cold at `t = 0`, warm at every update, one
+//! iteration a slice: the core's [`ColonySlices`]) or the time-expanded optimum (the whole
+//! solve in one slice), as the core loop's [`SlicePlanner`]s.
 
-use spacearm_core::colony::{ColonyConfig, Kernel, TimedAnts, TimedConfig};
+use spacearm_core::colony::{ColonyConfig, Kernel, TimedAnts};
 use spacearm_core::motion::{Movers, TimedPlan};
 use spacearm_core::optimum::TimedOptimum;
 use spacearm_core::reference::{HOST_ANTS, HOST_ITERATIONS, HOST_MOVES, HOST_POINTS, HostGrid};
+use spacearm_core::replan::{ColonyRun, ColonySlices, Slice, SlicePlanner};
 
 /// The simulator's moving-obstacle capacity: the scene's, with the core's largest hulls.
 pub type HostMovers =
@@ -13,24 +15,9 @@ pub type HostMovers =
 /// A plan at the host's capacity.
 pub type HostPlan = TimedPlan<HOST_MOVES>;
 
-/// What a simulation asks of its planner.
-pub trait TimedPlanner {
-    /// The plan made before `t = 0` (a full run).
-    fn cold(
-        &mut self,
-        grid: &HostGrid,
-        movers: &HostMovers,
-        origin: u32,
-        start: u32,
-    ) -> Option<HostPlan>;
-    /// A replan at an update (bounded work).
-    fn warm(
-        &mut self,
-        grid: &HostGrid,
-        movers: &HostMovers,
-        origin: u32,
-        start: u32,
-    ) -> Option<HostPlan>;
+/// What a simulation asks of its planner: the core loop's slices (a plan that cannot start
+/// says only that), and the ants it dropped.
+pub trait TimedPlanner: SlicePlanner<HostGrid, HostMovers, HOST_MOVES, Error = ()> {
     /// Ants dropped so far (0 for the optimum).
     fn dropped(&self) -> u64;
 }
@@ -42,10 +29,7 @@ type HostColonyOf<K> =
 pub struct ColonyPlanner<K: Kernel> {
     colony: Box<HostColonyOf<K>>,
     ants: Box<TimedAnts<HOST_ANTS, HOST_MOVES>>,
-    config: ColonyConfig,
-    seed: u64,
-    warm_iterations: u16,
-    dropped: u64,
+    run: ColonyRun,
 }
 
 impl<K: Kernel> ColonyPlanner<K> {
@@ -54,69 +38,44 @@ impl<K: Kernel> ColonyPlanner<K> {
         ColonyPlanner {
             colony: Box::new(HostColonyOf::<K>::new()),
             ants: Box::new(TimedAnts::new()),
-            config,
-            seed,
-            warm_iterations,
-            dropped: 0,
+            run: ColonyRun::new(config, seed, warm_iterations),
         }
     }
 
-    fn iterate(&mut self, grid: &HostGrid, movers: &HostMovers) -> Option<HostPlan> {
-        for _ in 0..self.colony.config().iterations {
-            let p = self.colony.step_timed(grid, movers, &mut self.ants).ok()?;
-            self.dropped += u64::from(self.ants.dropped());
-            if p.done {
-                break;
-            }
+    fn slices(
+        &mut self,
+    ) -> ColonySlices<'_, K, HOST_POINTS, HOST_MOVES, HOST_ANTS, HOST_ITERATIONS> {
+        ColonySlices {
+            colony: &mut self.colony,
+            ants: &mut self.ants,
+            run: &mut self.run,
         }
-        self.colony.best_timed(&self.ants)
+    }
+}
+
+impl<K: Kernel> SlicePlanner<HostGrid, HostMovers, HOST_MOVES> for ColonyPlanner<K> {
+    type Error = ();
+
+    fn start_cold(&mut self, grid: &HostGrid, origin: u32, start: u32) -> Result<(), ()> {
+        let mut s = self.slices();
+        SlicePlanner::<_, HostMovers, HOST_MOVES>::start_cold(&mut s, grid, origin, start)
+            .map_err(|_| ())
+    }
+
+    fn start_warm(&mut self, grid: &HostGrid, origin: u32, start: u32) -> Result<(), ()> {
+        let mut s = self.slices();
+        SlicePlanner::<_, HostMovers, HOST_MOVES>::start_warm(&mut s, grid, origin, start)
+            .map_err(|_| ())
+    }
+
+    fn slice(&mut self, grid: &HostGrid, movers: &HostMovers) -> Slice<HOST_MOVES> {
+        self.slices().slice(grid, movers)
     }
 }
 
 impl<K: Kernel> TimedPlanner for ColonyPlanner<K> {
-    fn cold(
-        &mut self,
-        grid: &HostGrid,
-        movers: &HostMovers,
-        origin: u32,
-        start: u32,
-    ) -> Option<HostPlan> {
-        let timed = TimedConfig::DEFAULT;
-        let c = &mut self.colony;
-        c.start_timed(
-            grid,
-            &self.config,
-            self.seed,
-            &timed,
-            &mut self.ants,
-            origin,
-            start,
-        )
-        .ok()?;
-        self.iterate(grid, movers)
-    }
-
-    fn warm(
-        &mut self,
-        grid: &HostGrid,
-        movers: &HostMovers,
-        origin: u32,
-        start: u32,
-    ) -> Option<HostPlan> {
-        let n = self.warm_iterations;
-        if self
-            .colony
-            .restart_timed(grid, &mut self.ants, origin, start, n)
-            .is_err()
-        {
-            // Never started (or refused): plan cold from here.
-            return self.cold(grid, movers, origin, start);
-        }
-        self.iterate(grid, movers)
-    }
-
     fn dropped(&self) -> u64 {
-        self.dropped
+        self.run.dropped()
     }
 }
 
@@ -124,6 +83,8 @@ impl<K: Kernel> TimedPlanner for ColonyPlanner<K> {
 pub struct OptimalPlanner {
     bits: Vec<u32>,
     horizon: u32,
+    /// The plan to make: origin and start bucket.
+    from: (u32, u32),
 }
 
 impl OptimalPlanner {
@@ -132,34 +93,37 @@ impl OptimalPlanner {
         OptimalPlanner {
             bits: vec![0; TimedOptimum::words_for(live as usize, horizon as usize)],
             horizon,
+            from: (0, 0),
         }
     }
 }
 
-impl TimedPlanner for OptimalPlanner {
-    fn cold(
-        &mut self,
-        grid: &HostGrid,
-        movers: &HostMovers,
-        origin: u32,
-        start: u32,
-    ) -> Option<HostPlan> {
+impl SlicePlanner<HostGrid, HostMovers, HOST_MOVES> for OptimalPlanner {
+    type Error = ();
+
+    fn start_cold(&mut self, _grid: &HostGrid, origin: u32, start: u32) -> Result<(), ()> {
+        self.from = (origin, start);
+        Ok(())
+    }
+
+    /// The optimum keeps nothing between plans: a replan is a cold plan.
+    fn start_warm(&mut self, grid: &HostGrid, origin: u32, start: u32) -> Result<(), ()> {
+        SlicePlanner::<_, HostMovers, HOST_MOVES>::start_cold(self, grid, origin, start)
+    }
+
+    /// The whole solve.
+    fn slice(&mut self, grid: &HostGrid, movers: &HostMovers) -> Slice<HOST_MOVES> {
         let mut dp = TimedOptimum::new(&mut self.bits);
-        dp.solve(grid, movers, origin, start, self.horizon)
-            .ok()
-            .map(|(p, _)| p)
+        let (origin, start) = self.from;
+        Slice::Done(
+            dp.solve(grid, movers, origin, start, self.horizon)
+                .ok()
+                .map(|(p, _)| p),
+        )
     }
+}
 
-    fn warm(
-        &mut self,
-        grid: &HostGrid,
-        movers: &HostMovers,
-        origin: u32,
-        start: u32,
-    ) -> Option<HostPlan> {
-        self.cold(grid, movers, origin, start)
-    }
-
+impl TimedPlanner for OptimalPlanner {
     fn dropped(&self) -> u64 {
         0
     }
