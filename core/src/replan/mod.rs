@@ -376,4 +376,6 @@ fn delayed<const N: usize, const P: usize, const L: usize, const W: usize>(
 }
 
 #[cfg(test)]
+mod session_tests;
+#[cfg(test)]
 mod tests;

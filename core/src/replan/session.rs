@@ -185,8 +185,9 @@ impl<const N: usize> Session<N> {
         self.last_update
     }
 
-    /// The executed motion so far and the rest of the current plan (start first), each
-    /// waypoint given to `each`, and the digest of all of it ([`LogHash`]).
+    /// The digest ([`LogHash`]) of the executed motion so far (what the cuts committed, start
+    /// first) and the rest of the current plan; each waypoint of the current plan is given to
+    /// `each`.
     pub fn executed<const P: usize, const L: usize, const W: usize>(
         &self,
         grid: &Grid<P, L, W>,

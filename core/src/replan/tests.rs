@@ -10,7 +10,8 @@ use crate::scene::{MainAxis, Scene, SceneParams};
 extern crate std;
 use std::boxed::Box;
 
-fn setup() -> (Box<SmallGrid>, Movers<2, 28>, u8) {
+/// A 6-plane corridor without obstacles, movers bound to it, and the straight offset.
+pub(super) fn setup() -> (Box<SmallGrid>, Movers<2, 28>, u8) {
     let p = SceneParams {
         main_axis: MainAxis::X,
         bounds_min: [0.0; 3],

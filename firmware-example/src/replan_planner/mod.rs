@@ -1,6 +1,6 @@
 //! The replanning planner (SPEC §8, issue 18) behind the control loop's
 //! [`StepPlanner`](crate::planner::StepPlanner): the mover updates that arrive over the link
-//! ([`MoverUpdate`]) drive the core's step-wise closed loop ([`Session`]), and the warm
+//! ([`MoverUpdate`](crate::protocol::MoverUpdate)) drive the core's step-wise closed loop ([`Session`]), and the warm
 //! replan that each update starts runs one colony iteration per control period
 //! ([`StepPlanner::step`](crate::planner::StepPlanner::step)) while the committed motion
 //! executes.
