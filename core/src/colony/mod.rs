@@ -28,6 +28,7 @@ mod reference_walk;
 mod restart;
 mod targets;
 mod timed;
+mod timed_iteration;
 #[cfg(test)]
 mod timed_tests;
 #[cfg(test)]

@@ -19,13 +19,11 @@
 //! ([`Colony::restart_timed`]: pheromone, random stream and configuration kept, a new origin,
 //! bucket and iteration count): the warm replan of the closed loop.
 
-use super::iteration::Begun;
 use super::walk::rule;
 use super::wheel::Wheel;
-use super::{Colony, ColonyConfig, ColonyError, Kernel, Progress, State};
+use super::{Colony, ColonyConfig, ColonyError, Kernel, State};
 use super::{NB, NS};
 use crate::grid::Grid;
-use crate::law;
 use crate::motion::{Dynamic, TimedPlan};
 use rand_core::Rng;
 use rand_xoshiro::Xoshiro128PlusPlus;
@@ -62,14 +60,16 @@ impl Default for TimedConfig {
 /// bucket, each ant's holds, which ants finished. Caller-owned, like the colony.
 #[derive(Clone, Debug)]
 pub struct TimedAnts<const A: usize, const N: usize> {
-    origin: u32,
-    start: u32,
-    holds: [[u8; N]; A],
-    best_holds: [u8; N],
-    finished: u64,
-    dropped: u32,
+    pub(super) origin: u32,
+    pub(super) start: u32,
+    pub(super) holds: [[u8; N]; A],
+    pub(super) best_holds: [u8; N],
+    pub(super) finished: u64,
+    pub(super) dropped: u32,
     hold_threshold: u32,
     max_hold: u32,
+    /// The next ant of the iteration in progress (0: none in progress).
+    pub(super) next: u8,
 }
 
 impl<const A: usize, const N: usize> TimedAnts<A, N> {
@@ -87,6 +87,7 @@ impl<const A: usize, const N: usize> TimedAnts<A, N> {
             dropped: 0,
             hold_threshold: 0,
             max_hold: 0,
+            next: 0,
         }
     }
 
@@ -204,38 +205,8 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         ants.start = start;
         ants.finished = 0;
         ants.dropped = 0;
+        ants.next = 0;
         Ok(())
-    }
-
-    /// One timed iteration: every ant walks from the origin in time (or is dropped), then
-    /// the pheromone update of the run's algorithm from the origin.
-    pub fn step_timed<D: Dynamic, const L: usize, const W: usize>(
-        &mut self,
-        grid: &Grid<P, L, W>,
-        dynamic: &D,
-        ants: &mut TimedAnts<A, N>,
-    ) -> Result<Progress, ColonyError> {
-        let t = dynamic.timing();
-        let timed = t.count() != 0 && t.count() == grid.offsets().count();
-        let mut rng = match self.begin_iteration(grid)? {
-            Begun::Finished(progress) => return Ok(progress),
-            Begun::Walk(rng) => rng,
-        };
-        if !timed {
-            self.rng = Some(rng);
-            return Err(ColonyError::NotTimed);
-        }
-        let walked = self.walk_all_timed(grid, dynamic, &mut rng, ants);
-        self.rng = Some(rng);
-        walked?;
-        if self.config.algorithm == super::Algorithm::Improved {
-            let origin = ants.origin;
-            self.reinforce_best_from(grid, || origin);
-        } else {
-            self.evaporate_and_deposit_from(grid, ants.origin, ants.finished);
-        }
-        self.count_iteration();
-        Ok(self.progress())
     }
 
     /// The best timed plan so far.
@@ -248,54 +219,8 @@ impl<K: Kernel, const P: usize, const N: usize, const A: usize, const I: usize>
         Some(plan)
     }
 
-    fn walk_all_timed<D: Dynamic, const L: usize, const W: usize>(
-        &mut self,
-        grid: &Grid<P, L, W>,
-        dynamic: &D,
-        rng: &mut Xoshiro128PlusPlus,
-        ants: &mut TimedAnts<A, N>,
-    ) -> Result<(), ColonyError> {
-        let mut wheel = Wheel::<K>::new();
-        let rule = self.rule();
-        let t = *dynamic.timing();
-        let t0 = t.at(ants.start);
-        ants.finished = 0;
-        ants.dropped = 0;
-        for a in 0..usize::from(self.config.ants).min(A) {
-            let arrival = match rule {
-                rule::RATIO => self.walk_timed::<D, L, W, { NS }, { NB }, { rule::RATIO }>(
-                    grid, dynamic, rng, a, &mut wheel, ants,
-                ),
-                rule::DETOUR => self.walk_timed::<D, L, W, { NS }, { NB }, { rule::DETOUR }>(
-                    grid, dynamic, rng, a, &mut wheel, ants,
-                ),
-                rule::BETA => self.walk_timed::<D, L, W, { NS }, { NB }, { rule::BETA }>(
-                    grid, dynamic, rng, a, &mut wheel, ants,
-                ),
-                _ => self.walk_timed::<D, L, W, { NS }, { NB }, { rule::CLASSIC }>(
-                    grid, dynamic, rng, a, &mut wheel, ants,
-                ),
-            }?;
-            let Some(arrival) = arrival else {
-                ants.dropped += 1;
-                continue;
-            };
-            ants.finished |= 1 << (a & 63);
-            let seconds = arrival - t0;
-            if let Some(l) = self.lens.get_mut(a) {
-                *l = K::world_len(grid.offsets(), seconds * t.speed() / law::PEAK);
-            }
-            if self.offer(a, |_| seconds) {
-                if let Some(h) = ants.holds.get(a) {
-                    ants.best_holds = *h;
-                }
-            }
-        }
-        Ok(())
-    }
-
     /// One ant's timed walk; `Some(arrival time)` at the goal, `None` when it was dropped.
-    fn walk_timed<
+    pub(super) fn walk_timed<
         D: Dynamic,
         const L: usize,
         const W: usize,

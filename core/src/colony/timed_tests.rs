@@ -203,3 +203,51 @@ fn timed_runs_are_deterministic() {
     assert_eq!(a.history(), b.history());
     assert!(m.is_active());
 }
+
+#[test]
+fn an_iteration_walked_a_few_ants_at_a_time_is_the_whole_iteration() {
+    let g = open_grid(Heuristic::Detour);
+    let (m, _, _) = crossing(&g);
+    for cfg in [
+        ColonyConfig::improved(Preset::Tuned),
+        ColonyConfig::classic(),
+    ] {
+        let n = usize::from(cfg.ants);
+        let (whole, whole_ants) = run_timed(&g, &m, &cfg, 7);
+        for most in [1u8, 5, 23] {
+            let mut c = Box::new(SmallColony::new());
+            let mut ants = Box::new(TimedAnts::new());
+            c.start_timed(&*g, &cfg, 7, &TimedConfig::DEFAULT, &mut ants, g.start(), 0)
+                .unwrap();
+            for i in 0..cfg.iterations {
+                // ⌈n / most⌉ slices, the last one ends the iteration.
+                let slices = n.div_ceil(usize::from(most));
+                for s in 1..=slices {
+                    let p = c.step_timed_ants(&*g, &m, &mut ants, most).unwrap();
+                    assert_eq!(p.is_some(), s == slices, "iteration {i}, slice {s}");
+                }
+            }
+            assert_eq!(c.history(), whole.history(), "most {most}");
+            let (a, b) = (c.best().unwrap(), whole.best().unwrap());
+            assert_eq!((a.moves, a.length), (b.moves, b.length));
+            let (pa, pb): (TimedPlan<25>, TimedPlan<25>) = (
+                c.best_timed(&ants).unwrap(),
+                whole.best_timed(&whole_ants).unwrap(),
+            );
+            assert_eq!(pa.holds(), pb.holds());
+            assert_eq!(ants.dropped(), whole_ants.dropped());
+            // A warm restart in the middle of an iteration starts a new one at its first ant.
+            c.step_timed_ants(&*g, &m, &mut ants, most).unwrap();
+            c.restart_timed(&*g, &mut ants, g.start(), 0, 2).unwrap();
+            let slices = n.div_ceil(usize::from(most));
+            let ends = (0..slices)
+                .filter(|_| {
+                    c.step_timed_ants(&*g, &m, &mut ants, most)
+                        .unwrap()
+                        .is_some()
+                })
+                .count();
+            assert_eq!(ends, 1);
+        }
+    }
+}
