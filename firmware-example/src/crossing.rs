@@ -16,6 +16,7 @@
 //! other command.
 
 use embedded_hal::digital::OutputPin;
+use spacearm_core::colony::ColonyConfig;
 use spacearm_core::geometry::ConvexPolyhedron;
 use spacearm_core::law;
 use spacearm_core::motion::{Change, MoverState, Track};
@@ -52,12 +53,27 @@ const COLD_ITERATIONS: u16 = 30;
 const SPEED: f64 = 1.0;
 const PERIOD: f64 = 1.0;
 const WARM_ITERATIONS: u16 = 5;
+/// Its `[replan] ants_per_period` (0: a whole colony iteration per control period).
+const ANTS_PER_PERIOD: u8 = 0;
 const SURPRISE: f64 = 0.3;
 const CLEARANCE: f64 = 0.3;
 
 /// The loop's numbers of `crossing-fw.toml`.
 pub fn config() -> Result<ReplanConfig, PlanError> {
-    ReplanConfig::new_checked(SPEED, PERIOD, SURPRISE, COLD_ITERATIONS, WARM_ITERATIONS)
+    let ants = ColonyConfig::for_algorithm(REQUEST.algorithm, REQUEST.preset).ants;
+    let iterations = (COLD_ITERATIONS, WARM_ITERATIONS);
+    ReplanConfig::new_checked(SPEED, PERIOD, SURPRISE, iterations, (ants, ANTS_PER_PERIOD))
+}
+
+/// Control periods of the cold plan: its iterations, each `⌈ants / ANTS_PER_PERIOD⌉`
+/// periods (one with `ANTS_PER_PERIOD` 0).
+fn cold_periods() -> u32 {
+    let ants = ColonyConfig::for_algorithm(REQUEST.algorithm, REQUEST.preset).ants;
+    let slices = match ANTS_PER_PERIOD {
+        0 => 1,
+        k => ants.div_ceil(u16::from(k)),
+    };
+    u32::from(COLD_ITERATIONS) * u32::from(slices)
 }
 
 /// The start request the ground sends: improved colony, tuned preset, the scene's seed.
@@ -254,7 +270,7 @@ pub fn run<B: OutputPin, H: Hooks>(
     ground.send(ctl.link_mut(), msg_type::START_PLAN, |buf| {
         REQUEST.emit(buf)
     })?;
-    run_until_ready(ctl, u32::from(COLD_ITERATIONS) + 1)?;
+    run_until_ready(ctl, cold_periods() + 1)?;
     hooks.end(0);
     hooks.cold(ctl.planner().outcome() == Some(Outcome::Cold(true)));
     for n in 1..=(limit as u32).min(last) {

@@ -18,6 +18,7 @@ use firmware_example::paper::paper_scene;
 use firmware_example::planner::StepPlanner;
 use firmware_example::protocol::{CommandRef, FrameError, MoverUpdate, PlanState, Preset};
 use firmware_example::replan_planner::{Outcome, ReplanConfig, ReplanPlanner, ReplanState};
+use spacearm_core::colony::{Algorithm, ColonyConfig};
 use spacearm_core::motion::{MoverState, Track};
 use spacearm_core::replan::Adopted;
 
@@ -33,7 +34,8 @@ fn loaded() -> Box<CorePlanner> {
 }
 
 fn config() -> ReplanConfig {
-    ReplanConfig::new_checked(1.0, 1.0, 0.3, COLD, WARM).expect("config")
+    let ants = ColonyConfig::for_algorithm(Algorithm::Improved, Preset::Tuned).ants;
+    ReplanConfig::new_checked(1.0, 1.0, 0.3, (COLD, WARM), (ants, 0)).expect("config")
 }
 
 /// The boxes' true states at `t` (the crossing scene's tracks).

@@ -24,9 +24,10 @@ pub const DEFAULT_SPEED: f64 = 1.0;
 pub const DEFAULT_PERIOD: f64 = 1.0;
 /// Default `[replan] iterations`: warm replans of 20 colony iterations.
 pub const DEFAULT_ITERATIONS: u16 = 20;
-/// Seconds per colony iteration of a replan: the firmware's control period (one bounded
-/// iteration per 10 ms period), so a replan of `n` iterations is ready `n · 10 ms` after its
-/// update.
+/// Seconds per slice of a replan: the firmware's control period (one bounded slice per
+/// 10 ms period: a colony iteration, or `[replan] ants_per_period` ants of one), so a replan
+/// of `n` iterations of `a` ants is ready `n · ⌈a / ants_per_period⌉ · 10 ms` after its update
+/// (`spacearm_core::replan::latency`).
 pub const ITERATION_SECONDS: f64 = 0.01;
 
 /// `[motion]`.
@@ -43,6 +44,7 @@ pub(crate) struct FileReplan {
     period: Option<Spanned<f64>>,
     iterations: Option<Spanned<u16>>,
     surprise: Option<Spanned<f64>>,
+    ants_per_period: Option<Spanned<u8>>,
 }
 
 /// One entry of an obstacle's `changes`.
@@ -92,8 +94,26 @@ pub struct Motion {
     pub loop_config: LoopConfig,
     /// `[replan] iterations`.
     pub iterations: u16,
+    /// `[replan] ants_per_period`: ants a control period walks (0, the default: a whole
+    /// colony iteration a period).
+    pub ants_per_period: u8,
     /// The moving obstacles, in file order.
     pub movers: Vec<MovingObstacle>,
+}
+
+impl Motion {
+    /// The loop's numbers for a colony of `ants` ants: the latency of a warm replan
+    /// (`spacearm_core::replan::latency`; 0 ants: one slice an iteration, the optimum's).
+    pub fn loop_config_for(&self, ants: u16) -> LoopConfig {
+        let c = self.loop_config;
+        let latency = spacearm_core::replan::latency(
+            self.iterations,
+            ants,
+            self.ants_per_period,
+            ITERATION_SECONDS,
+        );
+        LoopConfig { latency, ..c }
+    }
 }
 
 /// Where a moving key is, to report an error at its line: `(byte offset, message)`.
@@ -133,10 +153,14 @@ pub(crate) fn load(
         };
         locate(at.map_or(0, |s| s.start), &e.to_string())
     })?;
+    let ants_per_period = r
+        .and_then(|r| r.ants_per_period.as_ref())
+        .map_or(0, |k| *k.get_ref());
     Ok(Motion {
         speed,
         loop_config,
         iterations,
+        ants_per_period,
         movers,
     })
 }

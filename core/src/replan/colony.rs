@@ -1,6 +1,11 @@
-//! A timed colony as the loop's [`SlicePlanner`]: one colony iteration a slice, cold
-//! ([`Colony::start_timed`]) or warm ([`Colony::restart_timed`], pheromone and random stream
-//! kept).
+//! A timed colony as the loop's [`SlicePlanner`]: a fixed number of ants a slice
+//! ([`Colony::step_timed_ants`]; the last slice of an iteration also updates the pheromone),
+//! or a whole iteration a slice, cold ([`Colony::start_timed`]) or warm
+//! ([`Colony::restart_timed`], pheromone and random stream kept).
+//!
+//! The loop's latency follows: a replan of `n` iterations of `a` ants, `k` ants a slice and
+//! one slice a control period of `s` seconds is ready `n · ⌈a / k⌉ · s` after its update
+//! ([`latency`]); `host-sim simulate` and the firmware both take that figure.
 
 use super::session::{Slice, SlicePlanner};
 use crate::colony::{Colony, ColonyConfig, ColonyError, Kernel, TimedAnts, TimedConfig};
@@ -19,6 +24,8 @@ pub struct ColonyRun {
     pub timed: TimedConfig,
     /// Iterations of a warm replan.
     pub warm_iterations: u16,
+    /// Ants a slice walks (0: a whole iteration a slice).
+    pub ants_per_slice: u8,
     left: u16,
     dropped: u64,
 }
@@ -31,9 +38,16 @@ impl ColonyRun {
             seed,
             timed: TimedConfig::DEFAULT,
             warm_iterations,
+            ants_per_slice: 0,
             left: 0,
             dropped: 0,
         }
+    }
+
+    /// The same, `ants_per_slice` ants a slice (0: a whole iteration).
+    pub const fn with_ants_per_slice(mut self, ants_per_slice: u8) -> Self {
+        self.ants_per_slice = ants_per_slice;
+        self
     }
 
     /// Ants dropped over every slice so far.
@@ -104,15 +118,21 @@ where
         Ok(())
     }
 
-    /// One colony iteration; the last one (by count, or when the colony says it is done)
-    /// gives the best plan. A failed iteration ends the plan with nothing.
+    /// The next `ants_per_slice` ants of the iteration (or all of it); the last iteration (by
+    /// count, or when the colony says it is done) gives the best plan. A failed iteration
+    /// ends the plan with nothing.
     fn slice(&mut self, grid: &Grid<P, L, W>, dynamic: &D) -> Slice<M> {
         let r = &mut *self.run;
         if r.left == 0 {
             return Slice::Done(None);
         }
-        match self.colony.step_timed(grid, dynamic, self.ants) {
-            Ok(p) => {
+        let most = match r.ants_per_slice {
+            0 => u8::MAX,
+            k => k,
+        };
+        match self.colony.step_timed_ants(grid, dynamic, self.ants, most) {
+            Ok(None) => Slice::Running,
+            Ok(Some(p)) => {
                 r.dropped += u64::from(self.ants.dropped());
                 r.left -= 1;
                 if p.done || r.left == 0 {
@@ -128,4 +148,14 @@ where
             }
         }
     }
+}
+
+/// Seconds from an update until a replan of `iterations` iterations of `ants` ants is ready,
+/// `ants_per_slice` ants a slice (0: a whole iteration) and one slice every `slice_seconds`.
+pub fn latency(iterations: u16, ants: u16, ants_per_slice: u8, slice_seconds: f64) -> f64 {
+    let slices = match ants_per_slice {
+        0 => 1,
+        k => ants.max(1).div_ceil(u16::from(k)),
+    };
+    f64::from(iterations) * f64::from(slices) * slice_seconds
 }

@@ -25,7 +25,7 @@ use crate::motion::{Dynamic, MotionError, TimedPlan, Timing, Waypoint};
 mod colony;
 mod session;
 
-pub use colony::{ColonyRun, ColonySlices};
+pub use colony::{ColonyRun, ColonySlices, latency};
 pub use session::{Outcome, Phase, Session, SessionError, Slice, SlicePlanner, Update};
 
 /// The loop's numbers.

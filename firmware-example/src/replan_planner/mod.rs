@@ -13,16 +13,17 @@
 //! the link: the scene and the moving obstacles' shapes, the start request's preset and
 //! seed, the errors of the protocol and the waypoints reply.
 //!
-//! The loop's latency is `warm_iterations` control periods ([`CONTROL_PERIOD_S`]): the cut
-//! lets the new plan depart only after it, so a replan that runs one iteration per period
-//! is always ready in time unless updates come faster than that.
+//! The loop's latency is the replan's slices, one per control period ([`CONTROL_PERIOD_S`]):
+//! `warm_iterations` of them, or `warm_iterations · ⌈ants / ants_per_period⌉` when a period
+//! walks `ants_per_period` ants ([`ReplanConfig`]). The cut lets the new plan depart only
+//! after it, so a replan is always ready in time unless updates come faster than that.
 
 use spacearm_core::colony::{ColonyConfig, Fixed, TimedAnts};
 use spacearm_core::geometry::{ConvexPolyhedron, Vec3};
 use spacearm_core::motion::{Dynamic, Movers, TimedPlan, Waypoint};
 use spacearm_core::reference::{SMALL_ANTS, SMALL_MOVES, SmallGrid};
 use spacearm_core::replan::{
-    ColonyRun, ColonySlices, LoopConfig, LoopStats, Phase, Session, SessionError,
+    ColonyRun, ColonySlices, LoopConfig, LoopStats, Phase, Session, SessionError, latency,
 };
 
 pub use spacearm_core::replan::Outcome;
@@ -76,31 +77,39 @@ pub struct ReplanConfig {
     pub cold_iterations: u16,
     /// Iterations of a warm replan (`[replan] iterations`).
     pub warm_iterations: u16,
+    /// Ants of an iteration (the start request's preset must have as many).
+    pub ants: u16,
+    /// Ants a control period walks (`[replan] ants_per_period`; 0: a whole iteration).
+    pub ants_per_period: u8,
 }
 
 impl ReplanConfig {
-    /// Checks every number; the latency is `warm_iterations` control periods.
+    /// Checks every number; the latency is the replan's slices, one per control period
+    /// (`spacearm_core::replan::latency`: `warm_iterations · ⌈ants / ants_per_period⌉`
+    /// periods).
     pub fn new_checked(
         speed: f64,
         period: f64,
         surprise: f64,
-        cold_iterations: u16,
-        warm_iterations: u16,
+        (cold_iterations, warm_iterations): (u16, u16),
+        (ants, ants_per_period): (u16, u8),
     ) -> Result<Self, PlanError> {
         let bad = PlanError::Motion;
         if !(speed.is_finite() && speed > 0.0) {
             return Err(bad(spacearm_core::motion::MotionError::BadSpeed));
         }
-        if cold_iterations == 0 || warm_iterations == 0 {
+        if cold_iterations == 0 || warm_iterations == 0 || ants == 0 {
             return Err(PlanError::Unsupported);
         }
-        let latency = f64::from(warm_iterations) * CONTROL_PERIOD_S;
+        let latency = latency(warm_iterations, ants, ants_per_period, CONTROL_PERIOD_S);
         let loop_config = LoopConfig::new_checked(period, latency, surprise).map_err(bad)?;
         Ok(ReplanConfig {
             speed,
             loop_config,
             cold_iterations,
             warm_iterations,
+            ants,
+            ants_per_period,
         })
     }
 }
@@ -133,7 +142,8 @@ impl<'a> ReplanPlanner<'a> {
             session: Session::new(config.loop_config),
             bound: false,
             request: PlanRequest::ZERO,
-            run: ColonyRun::new(ColonyConfig::IDLE, 0, config.warm_iterations),
+            run: ColonyRun::new(ColonyConfig::IDLE, 0, config.warm_iterations)
+                .with_ants_per_slice(config.ants_per_period),
         }
     }
 

@@ -33,6 +33,10 @@ impl StepPlanner for ReplanPlanner<'_> {
             return Err(PlanError::Unsupported);
         }
         let mut config = ColonyConfig::for_algorithm(request.algorithm, request.preset);
+        if config.ants != self.config.ants {
+            // The loop's latency counts the configured ants' slices.
+            return Err(PlanError::Unsupported);
+        }
         config.iterations = self.config.cold_iterations;
         self.run.config = config;
         self.run.seed = request.seed;

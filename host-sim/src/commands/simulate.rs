@@ -61,7 +61,10 @@ pub fn run(a: &SimulateArgs) -> Result<Finished<SimReport>, CliError> {
     let heuristic = a.colony.heuristic_for(&file);
     let p = Prepared::with_motion(file, heuristic)?;
     let seed = a.seed.unwrap_or(p.file.seed);
-    let motion = &p.file.motion;
+    let mut motion = p.file.motion.clone();
+    motion.loop_config = loop_config(a, &p);
+    let motion = &motion;
+    let per = motion.ants_per_period;
     let mut planner: Box<dyn TimedPlanner> = match (a.algorithm, a.colony.kernel) {
         (Algorithm::Optimal, _) => {
             let timing = crate::simulate::timing_of(&p.grid, motion)
@@ -75,11 +78,13 @@ pub fn run(a: &SimulateArgs) -> Result<Finished<SimReport>, CliError> {
             config_for(&p.file, m),
             seed,
             motion.iterations,
+            per,
         )),
         (m, _) => Box::new(ColonyPlanner::<Fixed>::new(
             config_for(&p.file, m),
             seed,
             motion.iterations,
+            per,
         )),
     };
     let updates = if a.no_replan {
@@ -105,6 +110,16 @@ pub fn run(a: &SimulateArgs) -> Result<Finished<SimReport>, CliError> {
         report: report(a, &p, seed, &sim, names),
         files,
     })
+}
+
+/// The loop's numbers for the run's planner: a colony's replan latency counts its ants'
+/// slices (`[replan] ants_per_period`).
+fn loop_config(a: &SimulateArgs, p: &Prepared) -> spacearm_core::replan::LoopConfig {
+    let ants = match a.algorithm {
+        Algorithm::Optimal => 0,
+        m => config_for(&p.file, m).ants,
+    };
+    p.file.motion.loop_config_for(ants)
 }
 
 /// The executed motion's digest (see [`LogHash`]).
@@ -204,7 +219,7 @@ fn report(
     let mode_line = if a.no_replan {
         "planned once at t = 0 (no replanning)".to_string()
     } else {
-        let l = p.file.motion.loop_config;
+        let l = loop_config(a, p);
         format!(
             "replanning every {} s ({} iterations, ready {} s after each update)",
             l.period, p.file.motion.iterations, l.latency

@@ -33,12 +33,13 @@ pub struct ColonyPlanner<K: Kernel> {
 }
 
 impl<K: Kernel> ColonyPlanner<K> {
-    /// A planner running `config` from `seed`, `warm_iterations` per replan.
-    pub fn new(config: ColonyConfig, seed: u64, warm_iterations: u16) -> Self {
+    /// A planner running `config` from `seed`, `warm_iterations` per replan,
+    /// `ants_per_slice` ants a slice (0: a whole iteration).
+    pub fn new(config: ColonyConfig, seed: u64, warm_iterations: u16, ants_per_slice: u8) -> Self {
         ColonyPlanner {
             colony: Box::new(HostColonyOf::<K>::new()),
             ants: Box::new(TimedAnts::new()),
-            run: ColonyRun::new(config, seed, warm_iterations),
+            run: ColonyRun::new(config, seed, warm_iterations).with_ants_per_slice(ants_per_slice),
         }
     }
 
