@@ -11,6 +11,9 @@
 #   --replan:    the replan image (src/bin/replan.rs): the cold timed plan, the warm replan
 #                of the first update and the warm replan of the first update after the
 #                surprise (scenes/moving/crossing-fw.toml).
+#   --replan-periods: the replan image with feature replan-periods: every control period's
+#                planning slice is a segment; prints their number, the largest (and which)
+#                and the mean.
 #   --arm:       the arm image (src/bin/arm.rs, M4F only): the start solve, the six entries
 #                recomputed on board (tracking::ArmPoints::at, soft f64) and the arm colony's
 #                run (Colony::step_arm, preset paper, seed 1).
@@ -28,6 +31,7 @@ case "${2:-}" in
     --calibrate) calibrate=1 ;;
     --f32) kernel=f32 ;;
     --replan) kernel=replan ;;
+    --replan-periods) kernel=replan-periods ;;
     --arm) kernel=arm ;;
     *) echo "unknown option '$2'" >&2; exit 2 ;;
 esac
@@ -38,6 +42,7 @@ features=()
 [[ $calibrate == 1 ]] && features=(--features insn-calibrate)
 [[ $kernel == f32 ]] && image=f32-reference
 [[ $kernel == replan ]] && image=replan
+[[ $kernel == replan-periods ]] && image=replan && features=(--features replan-periods)
 [[ $kernel == arm ]] && image=arm
 fw_build "$image" "${features[@]}"
 elf="$(fw_elf "$image")"
@@ -49,13 +54,17 @@ begin="$(addr spacearm_mark_begin)"
 end="$(addr spacearm_mark_end)"
 [[ -n "$begin" && -n "$end" ]] || { echo "marker symbols not found in $elf" >&2; exit 1; }
 
+# The replan image's cold plan is its first 300 periods (crossing-fw.toml: 30 iterations of
+# 20 ants, 2 a period); the plugin reports the largest period after it too.
+tail=""
+[[ $kernel == replan-periods ]] && tail=",tail_from=300"
 log="$(mktemp)"
 out="$(mktemp)"
 trap 'rm -f "$log" "$out"' EXIT
 set +e
 # shellcheck disable=SC2046
 qemu-system-arm $(fw_qemu_args) -kernel "$elf" \
-    -plugin "$plugin,begin=$begin,end=$end" -d plugin -D "$log" >"$out" 2>&1
+    -plugin "$plugin,begin=$begin,end=$end$tail" -d plugin -D "$log" >"$out" 2>&1
 rc=$?
 set -e
 if [[ $rc -ne 0 ]]; then
@@ -67,7 +76,16 @@ grep -E '^(MEASURED|CALIBRATE|REPLAN scene|ARMENTRY|ARMCHECK|PLAN .*objective=ar
 grep '^insn_count:' "$log" >&2 || { echo "plugin printed nothing" >&2; exit 1; }
 
 mapfile -t counts < <(sed -n 's/^insn_count: segment=[0-9]* count=\([0-9]*\)$/\1/p' "$log")
-if [[ $kernel == replan ]]; then
+if [[ $kernel == replan-periods ]]; then
+    summary="$(grep '^insn_count: segments=' "$log")"
+    n="$(sed -n 's/.*segments=\([0-9]*\).*/\1/p' <<<"$summary")"
+    sum="$(sed -n 's/.* total=\([0-9]*\).*/\1/p' <<<"$summary")"
+    max="$(sed -n 's/^insn_count: max=\([0-9]*\) segment=\([0-9]*\)$/\1 \2/p' "$log")"
+    [[ -n "$max" && "$n" -gt 0 ]] || { echo "no period measured" >&2; exit 1; }
+    echo "INSNS target=$FW_TARGET kernel=fixed what=planning-periods count=$n mean=$((sum / n)) max=${max% *} max_period=${max#* }"
+    warm="$(sed -n 's/^insn_count: tail_from=300 max=\([0-9]*\) segment=\([0-9]*\)$/\1 \2/p' "$log")"
+    echo "INSNS target=$FW_TARGET kernel=fixed what=replanning-periods from=300 max=${warm% *} max_period=${warm#* }"
+elif [[ $kernel == replan ]]; then
     [[ ${#counts[@]} -eq 3 ]] || { echo "expected 3 measured segments, got ${#counts[@]}" >&2; exit 1; }
     what=(cold-plan warm-replan-first warm-replan-after-surprise)
     for i in 0 1 2; do

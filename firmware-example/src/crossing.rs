@@ -54,7 +54,7 @@ const SPEED: f64 = 1.0;
 const PERIOD: f64 = 1.0;
 const WARM_ITERATIONS: u16 = 5;
 /// Its `[replan] ants_per_period` (0: a whole colony iteration per control period).
-const ANTS_PER_PERIOD: u8 = 0;
+const ANTS_PER_PERIOD: u8 = 2;
 const SURPRISE: f64 = 0.3;
 const CLEARANCE: f64 = 0.3;
 

@@ -19,6 +19,10 @@
  * `-d plugin`):
  *   insn_count: segment=<i> count=<n>          one line per closed segment
  *   insn_count: segments=<k> total=<sum> begins=<b> ends=<e> all=<every insn>
+ *   insn_count: max=<n> segment=<i>            the largest segment (all of them,
+ *                                              also beyond the listed first 64)
+ *   insn_count: tail_from=<N> max=<n> segment=<i>  with `tail_from=N`: the largest
+ *                                              from segment N on
  *
  * Profiling (optional): with `profile=PATH` (and `profile_segment=N`, default
  * 1) every instruction below PROFILE_LIMIT also carries an inline "add 1" on
@@ -90,6 +94,11 @@ static bool inside;
 static uint64_t begins, ends, total;
 static uint64_t segments[MAX_SEGMENTS];
 static size_t n_segments;
+static uint64_t max_count;  /* the largest segment, over all of them */
+static size_t max_at;
+static uint64_t tail_from;  /* `tail_from=N`: also the largest from segment N on */
+static uint64_t tail_max;
+static size_t tail_at;
 static const char *profile_path;
 static uint64_t profile_segment = 1;
 static uint64_t *pc_counts; /* live per-address counters */
@@ -127,6 +136,14 @@ static void on_end(unsigned int vcpu, void *udata)
         }
         if (n_segments < MAX_SEGMENTS) {
             segments[n_segments] = n;
+        }
+        if (n > max_count) {
+            max_count = n;
+            max_at = n_segments;
+        }
+        if (tail_from > 0 && n_segments >= tail_from && n > tail_max) {
+            tail_max = n;
+            tail_at = n_segments;
         }
         n_segments++;
     }
@@ -175,6 +192,15 @@ static void at_exit(qemu_plugin_id_t id, void *udata)
              n_segments, total, begins, ends, all_insns,
              inside ? " (a segment was still open at exit)" : "");
     qemu_plugin_outs(line);
+    snprintf(line, sizeof line, "insn_count: max=%" PRIu64 " segment=%zu\n", max_count,
+             max_at);
+    qemu_plugin_outs(line);
+    if (tail_from > 0) {
+        snprintf(line, sizeof line,
+                 "insn_count: tail_from=%" PRIu64 " max=%" PRIu64 " segment=%zu\n", tail_from,
+                 tail_max, tail_at);
+        qemu_plugin_outs(line);
+    }
     if (pc_counts) {
         FILE *f = profiled ? fopen(profile_path, "w") : NULL;
         if (f) {
@@ -219,6 +245,8 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id,
             have_end = true;
         } else if (strncmp(argv[i], "profile=", 8) == 0 && argv[i][8] != '\0') {
             profile_path = argv[i] + 8;
+        } else if (strncmp(argv[i], "tail_from=", 10) == 0) {
+            tail_from = strtoull(argv[i] + 10, NULL, 0);
         } else if (strncmp(argv[i], "profile_segment=", 16) == 0) {
             profile_segment = strtoull(argv[i] + 16, NULL, 0);
         } else {

@@ -17,7 +17,9 @@ use spacearm_core::replan::Adopted;
 use super::FwError;
 use super::measure::{spacearm_mark_begin, spacearm_mark_end};
 use super::plan::load_paper_scene;
-use crate::app::{AppBuffers, Controller, NoBusyPin};
+#[cfg(not(feature = "replan-periods"))]
+use crate::app::NoBusyPin;
+use crate::app::{AppBuffers, Controller};
 use crate::core_planner::{CorePlanner, PlanError};
 use crate::crossing::{self, CrossingLink, Ground, Hooks};
 use crate::decimal::Decimal9;
@@ -63,7 +65,30 @@ struct Lines {
 
 impl Lines {
     fn marks(&self, n: u32) -> bool {
-        n <= 1 || (!self.measured && n >= SURPRISE_UPDATE)
+        // With `replan-periods` the busy pin marks every period's slice instead.
+        !cfg!(feature = "replan-periods") && (n <= 1 || (!self.measured && n >= SURPRISE_UPDATE))
+    }
+}
+
+/// The busy pin as the instruction-count markers: each control period's planning slice is a
+/// measured segment (feature `replan-periods`).
+#[cfg(feature = "replan-periods")]
+struct MarkPin;
+
+#[cfg(feature = "replan-periods")]
+impl embedded_hal::digital::ErrorType for MarkPin {
+    type Error = core::convert::Infallible;
+}
+
+#[cfg(feature = "replan-periods")]
+impl embedded_hal::digital::OutputPin for MarkPin {
+    fn set_low(&mut self) -> Result<(), Self::Error> {
+        spacearm_mark_end();
+        Ok(())
+    }
+    fn set_high(&mut self) -> Result<(), Self::Error> {
+        spacearm_mark_begin();
+        Ok(())
     }
 }
 
@@ -128,7 +153,11 @@ fn closed_loop(
     link.ground.observe().map_err(FwError::Planner)?;
     let mut replan = ReplanPlanner::new(planner, state, config);
     crossing::bind(&mut replan).map_err(FwError::Planner)?;
-    let mut ctl = Controller::new(&mut replan, &mut link.bufs, NoBusyPin, &mut link.link);
+    #[cfg(not(feature = "replan-periods"))]
+    let pin = NoBusyPin;
+    #[cfg(feature = "replan-periods")]
+    let pin = MarkPin;
+    let mut ctl = Controller::new(&mut replan, &mut link.bufs, pin, &mut link.link);
     let mut lines = Lines { measured: false };
     crossing::run(&mut ctl, &mut link.ground, &mut lines, LAST_UPDATE).map_err(fail)?;
     summary(ctl.planner())
