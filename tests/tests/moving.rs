@@ -209,6 +209,16 @@ fn bad_motion_keys_are_refused_at_their_line() {
     refused("period = 1.0", "period = 0.0", &["replan.period"]);
     refused("surprise = 0.3", "surprise = -0.3", &["replan.surprise"]);
     refused("iterations = 20", "iterations = 0", &["replan.iterations"]);
+    refused(
+        "surprise = 0.3",
+        "surprise = 0.3\nants_per_period = 256",
+        &["ants_per_period", "u8"],
+    );
+    refused(
+        "surprise = 0.3",
+        "surprise = 0.3\nants_per_period = -1",
+        &["ants_per_period"],
+    );
     refused("[replan]", "[replan]\nwhen = 3", &["when"]);
 }
 
