@@ -230,3 +230,47 @@ fn an_update_before_the_replan_is_done_abandons_it_and_says_so() {
     assert!(matches!(ctl.planner().outcome(), Some(Outcome::Replan(_))));
     assert_eq!(ctl.stats().commands_rejected, 0);
 }
+
+/// With `ants_per_period` an iteration is `⌈ants / ants_per_period⌉` periods: the cold plan
+/// and a replan take that many times their iterations, and the replan's latency counts them.
+#[test]
+fn with_ants_per_period_an_iteration_takes_several_periods() {
+    let ants = ColonyConfig::for_algorithm(Algorithm::Improved, Preset::Tuned).ants;
+    let per = 3u8;
+    // 20 ants, 3 a period: 7 periods an iteration (counted here, not by the loop's rule).
+    let slices = (0..ants).step_by(usize::from(per)).count() as u16;
+    let cfg = ReplanConfig::new_checked(1.0, 1.0, 0.3, (COLD, WARM), (ants, per)).expect("config");
+    let latency = f64::from(WARM) * f64::from(slices) * 0.01;
+    assert_eq!(cfg.loop_config.latency, latency);
+    let mut core = loaded();
+    let mut state = Box::new(ReplanState::new());
+    let mut rp = ReplanPlanner::new(&mut core, &mut state, cfg);
+    crossing::bind(&mut rp).expect("bind");
+    let mut bufs = Box::new(AppBuffers::new());
+    let mut ctl = Controller::new(&mut rp, &mut bufs, NoBusyPin, Link::new());
+    ctl.link_mut().inject(&update(0.0));
+    assert!(!ctl.run_period().unwrap().stepped);
+    ctl.link_mut()
+        .inject(&frame(&CommandRef::StartPlan(REQUEST)));
+    let cold = COLD * slices;
+    for i in 0..cold {
+        let r = ctl.run_period().unwrap();
+        assert!(
+            r.stepped && r.finished == (i + 1 == cold),
+            "cold period {i}"
+        );
+    }
+    assert_eq!(ctl.planner().outcome(), Some(Outcome::Cold(true)));
+    ctl.link_mut().inject(&update(1.0));
+    let warm = WARM * slices;
+    for i in 0..warm {
+        let r = ctl.run_period().unwrap();
+        assert!(
+            r.stepped && r.finished == (i + 1 == warm),
+            "warm period {i}"
+        );
+    }
+    assert!(!ctl.run_period().unwrap().stepped);
+    assert!(matches!(ctl.planner().outcome(), Some(Outcome::Replan(_))));
+    assert_eq!(ctl.stats().commands_rejected, 0);
+}
