@@ -22,6 +22,12 @@
 use crate::grid::Grid;
 use crate::motion::{Dynamic, MotionError, TimedPlan, Timing, Waypoint};
 
+mod colony;
+mod session;
+
+pub use colony::{ColonyRun, ColonySlices, latency};
+pub use session::{Outcome, Phase, Session, SessionError, Slice, SlicePlanner, Update};
+
 /// The loop's numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoopConfig {
@@ -314,6 +320,12 @@ impl Clone for LogHash {
     }
 }
 
+impl core::fmt::Debug for LogHash {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "LogHash({:016x})", self.finish())
+    }
+}
+
 impl LogHash {
     /// The digest of nothing.
     pub fn new() -> Self {
@@ -363,5 +375,7 @@ fn delayed<const N: usize, const P: usize, const L: usize, const W: usize>(
     Some(out)
 }
 
+#[cfg(test)]
+mod session_tests;
 #[cfg(test)]
 mod tests;
