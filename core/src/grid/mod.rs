@@ -26,6 +26,7 @@
 mod build;
 #[cfg(test)]
 mod detour_tests;
+mod error;
 mod lower_bound;
 mod offsets;
 
@@ -33,6 +34,7 @@ pub(crate) use offsets::quantize_ratio;
 
 pub use crate::params::{Heuristic, MAX_OFFSETS};
 pub use build::probe::FilterCounts;
+pub use error::GridError;
 pub(crate) use offsets::WINDOW_SPAN;
 pub use offsets::{
     DETOUR_CODE_PER_HALVING, LENGTH_FRAC_BITS, Offsets, SLOTS, WIDE_SLOTS, detour_code,
@@ -40,8 +42,6 @@ pub use offsets::{
 
 use crate::frame::{Frame, GridCoord};
 use crate::geometry::Vec3;
-use crate::scene::SceneError;
-use core::fmt;
 
 /// Default sharpness λ of [`Heuristic::Detour`], in e-folds of weight per plane step of extra
 /// length: a move that adds 1/3 step to the estimated path length weighs e^(−1) ≈ 0.37 as
@@ -51,60 +51,6 @@ pub const DETOUR_LAMBDA: f64 = 3.0;
 
 /// Largest accepted λ for [`Grid::build_detour`].
 pub const DETOUR_LAMBDA_MAX: f64 = 16.0;
-
-/// Why a grid could not be built.
-#[non_exhaustive]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum GridError {
-    /// The scene's grid has more points than the capacity `P`.
-    TooManyPoints {
-        /// Points the scene needs.
-        needed: u32,
-        /// Capacity of this grid type.
-        capacity: u32,
-    },
-    /// More live points than the capacity `L`.
-    TooManyLivePoints {
-        /// Live points the scene has.
-        needed: u32,
-        /// Capacity of this grid type.
-        capacity: u32,
-    },
-    /// The window has more offsets than this grid type's mask holds.
-    TooManyOffsets {
-        /// Offsets of the scene's window, `(2a+1)·(2b+1)`.
-        needed: u32,
-        /// Capacity of this grid type.
-        capacity: u32,
-    },
-    /// The scene's frame could not be made.
-    Scene(SceneError),
-    /// The [`Heuristic::Detour`] sharpness is not in (0, [`DETOUR_LAMBDA_MAX`]].
-    Lambda,
-}
-
-impl fmt::Display for GridError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            GridError::TooManyPoints { needed, capacity } => write!(
-                f,
-                "grid too large: {needed} points, capacity {capacity} (coarser spacing or smaller bounds)"
-            ),
-            GridError::TooManyLivePoints { needed, capacity } => write!(
-                f,
-                "grid too large: {needed} live points, capacity {capacity}"
-            ),
-            GridError::TooManyOffsets { needed, capacity } => write!(
-                f,
-                "window too wide: {needed} offsets, capacity {capacity} (the move-mask width)"
-            ),
-            GridError::Scene(e) => write!(f, "{e}"),
-            GridError::Lambda => write!(f, "detour sharpness must be in (0, {DETOUR_LAMBDA_MAX}]"),
-        }
-    }
-}
-
-impl core::error::Error for GridError {}
 
 /// What a build found, for logs and reports.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

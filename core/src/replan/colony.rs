@@ -7,7 +7,7 @@
 //! one slice a control period of `s` seconds is ready `n · ⌈a / k⌉ · s` after its update
 //! ([`latency`]); `host-sim simulate` and the firmware both take that figure.
 
-use super::session::{Slice, SlicePlanner};
+use super::slice::{Slice, SlicePlanner};
 use crate::colony::{Colony, ColonyConfig, ColonyError, Kernel, TimedAnts, TimedConfig};
 use crate::grid::Grid;
 use crate::motion::Dynamic;

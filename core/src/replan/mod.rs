@@ -24,9 +24,11 @@ use crate::motion::{Dynamic, MotionError, TimedPlan, Timing, Waypoint};
 
 mod colony;
 mod session;
+mod slice;
 
 pub use colony::{ColonyRun, ColonySlices, latency};
-pub use session::{Outcome, Phase, Session, SessionError, Slice, SlicePlanner, Update};
+pub use session::Session;
+pub use slice::{Outcome, Phase, SessionError, Slice, SlicePlanner, Update};
 
 /// The loop's numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
