@@ -5,7 +5,7 @@
 #
 # SECONDS is the time budget per target (default $SPACEARM_FUZZ_SECS, else 20). The targets
 # (scene TOML; model, golden and raw-byte files; core grid; link frames) run in parallel
-# test threads of their own test binaries, one binary after the other.
+# test threads of their own test binaries, two binaries at a time.
 # The default profile is the dev profile: overflow checks and debug assertions are on, so
 # an arithmetic overflow is a finding (two such core bugs were found this way), and the
 # binaries are the ones `cargo test --workspace` already built. `--release` trades those
@@ -28,13 +28,24 @@ for a in "$@"; do
 done
 export SPACEARM_FUZZ_SECS="$secs"
 
-log="$(mktemp)"
-trap 'rm -f "$log"' EXIT
+# Two binaries at a time (the machines have two cores; each fuzz loop is one thread), built
+# first so that the two never wait on each other's build lock; the logs print in order.
+targets=(fuzz_scene_toml fuzz_cli_files fuzz_core_grid fuzz_frames)
+logs="$(mktemp -d)"
+trap 'rm -rf "$logs"' EXIT
+cargo test -q "${profile[@]}" -p spacearm-tests --no-run $(printf -- '--test %s ' "${targets[@]}") >/dev/null 2>&1 || true
+run() {
+    cargo test -q "${profile[@]}" -p spacearm-tests --test "$1" -- --nocapture >"$logs/$1.log" 2>&1
+    echo $? >"$logs/$1.rc"
+}
 status=0
-for t in fuzz_scene_toml fuzz_cli_files fuzz_core_grid fuzz_frames; do
-    if ! cargo test -q "${profile[@]}" -p spacearm-tests --test "$t" -- --nocapture >"$log" 2>&1; then
-        status=1
-    fi
-    grep -E '^\.?FUZZ|test result|FAILED|panicked' "$log" | sed 's/^\.//' || true
+for ((i = 0; i < ${#targets[@]}; i += 2)); do
+    run "${targets[i]}" &
+    run "${targets[i + 1]}" &
+    wait
+done
+for t in "${targets[@]}"; do
+    [[ "$(cat "$logs/$t.rc")" == 0 ]] || status=1
+    grep -E '^\.?FUZZ|test result|FAILED|panicked' "$logs/$t.log" | sed 's/^\.//' || true
 done
 exit "$status"
