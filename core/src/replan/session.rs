@@ -23,7 +23,6 @@
 
 use super::slice::{Outcome, Phase, SessionError, Slice, SlicePlanner, Update};
 use super::{Closed, LogHash, LoopConfig, LoopStats};
-use crate::geometry::is_finite3;
 use crate::grid::Grid;
 use crate::motion::{Dynamic, MotionError, MoverState, Movers, TimedPlan, Timing, Waypoint};
 
@@ -158,23 +157,16 @@ impl<const N: usize> Session<N> {
         t: f64,
         states: &[MoverState],
     ) -> Result<(), SessionError> {
-        let bad = |e| Err(SessionError::Motion(e));
         if self.phase == Phase::Cold {
             return Err(SessionError::NotRunning);
         }
         if states.len() != movers.len() {
-            return bad(MotionError::StateCount);
+            return Err(SessionError::Motion(MotionError::StateCount));
         }
-        if !(t.is_finite() && t >= 0.0) || self.last_update.is_some_and(|last| t <= last) {
-            return bad(MotionError::BadTime);
+        if self.last_update.is_some_and(|last| t <= last) {
+            return Err(SessionError::Motion(MotionError::BadTime));
         }
-        if !states
-            .iter()
-            .all(|s| is_finite3(&s.shift) && is_finite3(&s.velocity))
-        {
-            return bad(MotionError::NonFiniteVelocity);
-        }
-        Ok(())
+        movers.check_update(t, states).map_err(SessionError::Motion)
     }
 
     /// The prediction from time `t`, guarded against surprises before bucket `before`.

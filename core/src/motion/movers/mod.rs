@@ -205,9 +205,10 @@ impl<const M: usize, const F: usize> Movers<M, F> {
         &self.shapes
     }
 
-    /// An update at time `t`: one state per moving obstacle, in order. From now on each is
-    /// predicted at `shift + velocity·(t' − t)` at time `t'`. Clears the guard.
-    pub fn predict(&mut self, t: f64, states: &[MoverState]) -> Result<(), MotionError> {
+    /// Whether [`Self::predict`] would take the update at time `t` with `states`: one state
+    /// per moving obstacle, a finite non-negative time, finite shifts and velocities. A caller
+    /// that must refuse before it changes anything checks here first.
+    pub fn check_update(&self, t: f64, states: &[MoverState]) -> Result<(), MotionError> {
         if states.len() != self.shapes.len() {
             return Err(MotionError::StateCount);
         }
@@ -219,6 +220,13 @@ impl<const M: usize, const F: usize> Movers<M, F> {
         }) {
             return Err(MotionError::NonFiniteVelocity);
         }
+        Ok(())
+    }
+
+    /// An update at time `t`: one state per moving obstacle, in order. From now on each is
+    /// predicted at `shift + velocity·(t' − t)` at time `t'`. Clears the guard.
+    pub fn predict(&mut self, t: f64, states: &[MoverState]) -> Result<(), MotionError> {
+        self.check_update(t, states)?;
         for (slot, s) in self.states.iter_mut().zip(states) {
             *slot = *s;
         }
